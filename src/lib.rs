@@ -1,0 +1,46 @@
+//! phongfig: the Phong and Blinn-Phong lighting models from first principles, and the
+//! figures of a lecture on them.
+//!
+//! # Conventions
+//! - World space is right-handed and y-up; image pixels are y-down, row 0 at the top.
+//! - N, L, V, R and H are unit vectors pointing away from the surface (see [`lighting`]).
+//! - Angles are radians in the code and `_deg` in scene files.
+//! - Colours are linear RGB until the one encode step ([`color`]).
+//!
+//! ```
+//! use phongfig::lighting::{reflect, halfway};
+//! use glam::DVec3;
+//! let N = DVec3::Z;
+//! let L = DVec3::new(1.0, 0.0, 1.0).normalize();
+//! // R = 2(N·L)N − L mirrors L about N.
+//! assert!((reflect(N, L) - DVec3::new(-1.0, 0.0, 1.0).normalize()).length() < 1e-15);
+//! // H bisects L and V.
+//! let H = halfway(L, N).unwrap();
+//! assert!((H.angle_between(N) - H.angle_between(L)).abs() < 1e-15);
+//! ```
+//!
+//! # Modules
+//! - [`lighting`]: the model as pure math (materials, lights, terms, `shade`).
+//! - [`color`]: clamping and sRGB encoding.
+//! - [`surface`]: analytic sphere, polygonal sphere, heightfield.
+//! - [`camera`]: orthographic and perspective views.
+//! - [`render`]: supersampled, parallel, per-pixel rendering to a pixmap.
+//! - [`scene`]: scene files (TOML), validated into domain types.
+//! - [`output`]: PNG encoding and atomic writes.
+
+pub mod camera;
+pub mod color;
+pub mod error;
+pub mod lighting;
+pub mod limits;
+pub mod output;
+pub mod render;
+pub mod scene;
+pub mod surface;
+
+#[cfg(test)]
+mod testutil;
+
+pub use error::{Error, Result};
+pub use render::{Layer, render, render_layers};
+pub use scene::Scene;

@@ -1,0 +1,25 @@
+//! Time-independent resource limits. Anything above them is refused with
+//! [`crate::Error::TooLarge`] or [`crate::Error::Invalid`] before any work or allocation.
+
+/// Most pixels in one output image (64 Mi: 8192 × 8192, 256 MiB as RGBA).
+pub const MAX_PIXELS: u64 = 1 << 26;
+/// Longest side of an output image.
+pub const MAX_SIDE: u32 = 16_384;
+/// Most supersamples per pixel side (n × n per pixel).
+pub const MAX_SAMPLES: u32 = 16;
+/// Most samples in one render, pixels × n² (4 Gi).
+pub const MAX_SAMPLE_WORK: u64 = 1 << 32;
+/// Most lights in a scene.
+pub const MAX_LIGHTS: usize = 64;
+/// Most objects (spheres and heightfields together) in a scene.
+pub const MAX_OBJECTS: usize = 256;
+/// Most segments and rings of a tessellated sphere.
+pub const MAX_SEGMENTS: u32 = 1024;
+/// Most rings of a tessellated sphere.
+pub const MAX_RINGS: u32 = 512;
+/// Most bumps or waves in one heightfield.
+pub const MAX_TERMS: usize = 256;
+/// Most pixels in a heightmap image (16 Mi).
+pub const MAX_HEIGHTMAP_PIXELS: u64 = 1 << 24;
+/// Largest scene file read, in bytes.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;

@@ -1,0 +1,244 @@
+//! The renderer: per pixel, n × n regular supersamples at offsets (k + 0.5)/n, each traced
+//! to the nearest hit and shaded, averaged in linear RGB, then clamped and encoded once.
+//!
+//! Rows are rendered in parallel with rayon; every pixel is a pure function of its
+//! coordinates, so the bytes are the same whatever the thread count.
+//!
+//! Where lighting is evaluated on a polygonal sphere — per face (flat), per vertex
+//! (Gouraud) or per pixel (Phong) — is decided here, in [`Prepared::shade_hit`], and
+//! nowhere else. Work the scene does not need is not done: per-face and per-vertex terms are
+//! computed once before the pixel loop, and the lighting model skips terms whose
+//! coefficients are zero.
+
+use crate::camera::sample_uv;
+use crate::color::{Encoding, encode_rgb};
+use crate::error::Result;
+use crate::lighting::{Lighting, Rgb, Term, Terms, shade};
+use crate::scene::file::check_budget;
+use crate::scene::{Object, Scene, Shading};
+use crate::surface::{Hit, PolySphere, Ray, Surface};
+use rayon::prelude::*;
+use tiny_skia::{IntSize, Pixmap};
+
+/// What an output image shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Layer {
+    /// The whole model, I.
+    Total,
+    /// One term alone.
+    Term(Term),
+}
+
+impl Layer {
+    fn of(self, terms: &Terms) -> Rgb {
+        match self {
+            Layer::Total => terms.total(),
+            Layer::Term(t) => terms.get(t),
+        }
+    }
+}
+
+/// Linear RGB, row-major, before clamping: the renderer's exact output.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Pixel values.
+    pub pixels: Vec<Rgb>,
+}
+
+/// Renders the scene's total colour.
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+pub fn render(scene: &Scene) -> Result<Pixmap> {
+    Ok(render_layers(scene, &[Layer::Total])?.remove(0))
+}
+
+/// Renders several layers (the total and terms alone) in one pass over the pixels.
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
+    let images = render_linear(scene, layers)?;
+    Ok(images
+        .iter()
+        .map(|img| encode(img, scene.image.encoding))
+        .collect())
+}
+
+/// Renders layers to linear images (supersamples averaged, nothing clamped).
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
+    let s = scene.image;
+    check_budget(
+        "render",
+        u64::from(s.width),
+        u64::from(s.height),
+        u64::from(s.samples),
+    )?;
+    let prepared = Prepared::new(scene);
+    let rows: Vec<Vec<Rgb>> = (0..s.height)
+        .into_par_iter()
+        .map(|j| prepared.row(j, layers))
+        .collect();
+    let w = s.width as usize;
+    Ok((0..layers.len())
+        .map(|l| LinearImage {
+            width: s.width,
+            height: s.height,
+            pixels: rows
+                .iter()
+                .flat_map(|row| row[l * w..(l + 1) * w].iter().copied())
+                .collect(),
+        })
+        .collect())
+}
+
+/// Clamps and encodes a linear image into an opaque pixmap (premultiplied = straight).
+#[must_use]
+pub fn encode(img: &LinearImage, encoding: Encoding) -> Pixmap {
+    let mut data = Vec::with_capacity(img.pixels.len() * 4);
+    for &c in &img.pixels {
+        let [r, g, b] = encode_rgb(c, encoding);
+        data.extend_from_slice(&[r, g, b, 255]);
+    }
+    let size = IntSize::from_wh(img.width, img.height).expect("checked by the pixel budget");
+    Pixmap::from_vec(data, size).expect("size matches the data")
+}
+
+/// Terms computed once per face or per vertex, before the pixel loop.
+enum Precomputed {
+    None,
+    PerFace(Vec<Terms>),
+    PerVertex(Vec<Terms>),
+}
+
+/// A scene ready to shade: lighting gathered, polygon terms precomputed.
+struct Prepared<'a> {
+    scene: &'a Scene,
+    lighting: Lighting<'a>,
+    precomputed: Vec<Precomputed>,
+}
+
+impl<'a> Prepared<'a> {
+    fn new(scene: &'a Scene) -> Prepared<'a> {
+        let lighting = Lighting {
+            I_a: scene.ambient,
+            lights: &scene.lights,
+            model: scene.model,
+        };
+        let mut p = Prepared {
+            scene,
+            lighting,
+            precomputed: Vec::new(),
+        };
+        p.precomputed = scene.objects.iter().map(|o| p.precompute(o)).collect();
+        p
+    }
+
+    fn precompute(&self, object: &Object) -> Precomputed {
+        let Surface::Polygonal(poly) = &object.surface else {
+            return Precomputed::None;
+        };
+        let shade_at = |p, n| {
+            shade(
+                p,
+                n,
+                self.scene.camera.view_vector(p),
+                &object.material,
+                &self.lighting,
+            )
+        };
+        match object.shading {
+            Shading::Flat => Precomputed::PerFace(
+                poly.faces
+                    .iter()
+                    .map(|f| shade_at(f.centroid, f.normal))
+                    .collect(),
+            ),
+            Shading::Gouraud => Precomputed::PerVertex(
+                (0..poly.vertices.len())
+                    .map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i)))
+                    .collect(),
+            ),
+            Shading::Phong => Precomputed::None,
+        }
+    }
+
+    /// One row of every layer, layer after layer.
+    fn row(&self, j: u32, layers: &[Layer]) -> Vec<Rgb> {
+        let s = self.scene.image;
+        let aspect = f64::from(s.width) / f64::from(s.height);
+        let w = s.width as usize;
+        let mut out = vec![Rgb::ZERO; w * layers.len()];
+        let inv = 1.0 / f64::from(s.samples * s.samples);
+        for i in 0..s.width {
+            for l in 0..s.samples {
+                for k in 0..s.samples {
+                    let (u, v) = sample_uv(i, j, k, l, s.samples, s.width, s.height);
+                    let sample = self.trace(&self.scene.camera.ray(u, v, aspect));
+                    for (n, layer) in layers.iter().enumerate() {
+                        let c = sample
+                            .as_ref()
+                            .map_or(self.scene.background, |t| layer.of(t));
+                        out[n * w + i as usize] += c * inv;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The terms seen along `ray`, or `None` for the background.
+    fn trace(&self, ray: &Ray) -> Option<Terms> {
+        let (index, hit) = self
+            .scene
+            .objects
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| o.surface.intersect(ray).map(|h| (i, h)))
+            .min_by(|a, b| a.1.t.total_cmp(&b.1.t))?;
+        Some(self.shade_hit(index, &hit))
+    }
+
+    /// The one place that decides where lighting is evaluated.
+    #[allow(non_snake_case)]
+    fn shade_hit(&self, index: usize, hit: &Hit) -> Terms {
+        let object = &self.scene.objects[index];
+        let patch = hit.patch.as_ref();
+        match (&object.surface, &self.precomputed[index], patch) {
+            (Surface::Polygonal(_), Precomputed::PerFace(faces), Some(p)) => faces[p.face],
+            (Surface::Polygonal(_), Precomputed::PerVertex(vertices), Some(p)) => (0..3)
+                .fold(Terms::default(), |acc, k| {
+                    acc.add(&vertices[p.vertices[k]].scale(p.bary[k]))
+                }),
+            (Surface::Polygonal(poly), _, Some(p)) => {
+                let N = interpolated_normal(poly, p);
+                self.shade_point(object, hit, N)
+            }
+            _ => self.shade_point(object, hit, hit.normal),
+        }
+    }
+
+    #[allow(non_snake_case)]
+    fn shade_point(&self, object: &Object, hit: &Hit, N: glam::DVec3) -> Terms {
+        let V = self.scene.camera.view_vector(hit.point);
+        shade(hit.point, N, V, &object.material, &self.lighting)
+    }
+}
+
+/// Phong shading's normal: the vertex normals interpolated and renormalised.
+fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
+    let n: glam::DVec3 = (0..3)
+        .map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k]))
+        .sum();
+    n.try_normalize().unwrap_or(poly.faces[p.face].normal)
+}
+
+#[cfg(test)]
+mod tests;

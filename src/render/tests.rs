@@ -1,0 +1,423 @@
+//! Renderer tests: formula values at known pixels, supersampling, layers, determinism and
+//! the hard numerical cases that need a whole image.
+
+use super::*;
+use crate::camera::{Camera, Projection};
+use crate::color::{Encoding, encode_channel};
+use crate::lighting::{Attenuation, Emitter, Light, Material, SpecularModel, SpotCone};
+use crate::scene::{ImageSettings, Object, Scene, Shading};
+use crate::surface::{PolySphere, Sphere, Surface};
+use crate::testutil::assert_close;
+use glam::DVec3;
+
+fn sphere_object(center: DVec3, radius: f64, material: Material) -> Object {
+    Object {
+        surface: Surface::Sphere(Sphere { center, radius }),
+        material,
+        shading: Shading::Phong,
+    }
+}
+
+fn head_on_light() -> Light {
+    Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional {
+            direction: -DVec3::Z,
+        },
+    }
+}
+
+fn scene_with(objects: Vec<Object>, lights: Vec<Light>, size: u32) -> Scene {
+    Scene {
+        image: ImageSettings {
+            width: size,
+            height: size,
+            samples: 1,
+            encoding: Encoding::Srgb,
+        },
+        objects,
+        lights,
+        ..Scene::default()
+    }
+}
+
+fn px(p: &Pixmap, x: u32, y: u32) -> [u8; 3] {
+    let c = p.pixel(x, y).unwrap();
+    [c.red(), c.green(), c.blue()]
+}
+
+#[test]
+fn centre_pixel_is_the_formula_value() {
+    // Odd size: the centre pixel's sample is exactly on the axis, N = V = L = z.
+    let m = Material {
+        k_a: Rgb::splat(0.2),
+        k_d: Rgb::new(0.5, 0.3, 0.1),
+        k_s: Rgb::splat(0.25),
+        alpha: 10.0,
+        ..Material::default()
+    };
+    let mut scene = scene_with(
+        vec![sphere_object(DVec3::ZERO, 1.0, m)],
+        vec![head_on_light()],
+        101,
+    );
+    scene.ambient = Rgb::splat(0.5);
+    let img = render(&scene).unwrap();
+    let want = Rgb::splat(0.1) + m.k_d + m.k_s;
+    let c = px(&img, 50, 50);
+    for ch in 0..3 {
+        assert_eq!(
+            c[ch],
+            encode_channel(want[ch], Encoding::Srgb),
+            "channel {ch}"
+        );
+    }
+    // A corner pixel misses the sphere: background.
+    assert_eq!(px(&img, 0, 0), [0, 0, 0]);
+}
+
+#[test]
+fn off_centre_pixel_matches_the_model() {
+    let m = Material {
+        k_d: Rgb::splat(0.7),
+        k_s: Rgb::splat(0.3),
+        alpha: 20.0,
+        ..Material::default()
+    };
+    let light = Light {
+        intensity: Rgb::splat(1.5),
+        emitter: Emitter::Point {
+            position: DVec3::new(2.0, 3.0, 4.0),
+            attenuation: Attenuation {
+                a0: 1.0,
+                a1: 0.1,
+                a2: 0.01,
+            },
+        },
+    };
+    let scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64);
+    let linear = render_linear(&scene, &[Layer::Total]).unwrap().remove(0);
+    // Pixel (40, 20): the sample at its centre.
+    let (u, v) = sample_uv(40, 20, 0, 0, 1, 64, 64);
+    let (x, y) = (u * 2.5, v * 2.5);
+    let p = DVec3::new(x, y, (1.0 - x * x - y * y).sqrt());
+    let lighting = Lighting {
+        I_a: Rgb::ZERO,
+        lights: &scene.lights,
+        model: SpecularModel::BlinnPhong,
+    };
+    let want = shade(p, p, DVec3::Z, &m, &lighting).total();
+    let got = linear.pixels[20 * 64 + 40];
+    assert!((got - want).abs().max_element() < 1e-12, "{got} vs {want}");
+}
+
+#[test]
+fn supersamples_are_averaged_in_linear() {
+    // A 1×1 image whose 2×2 samples: half the view is an emissive sphere edge... use a
+    // sphere covering exactly the left half-plane's samples: centre far left, huge radius.
+    let m = Material {
+        k_e: Rgb::ONE,
+        k_d: Rgb::ZERO,
+        ..Material::default()
+    };
+    let big = sphere_object(DVec3::new(-1e3, 0.0, 0.0), 1e3, m);
+    let mut scene = scene_with(vec![big], vec![], 1);
+    scene.image.samples = 2;
+    let linear = render_linear(&scene, &[Layer::Total]).unwrap().remove(0);
+    assert_close(linear.pixels[0].x, 0.5, 1e-15);
+    // Linear 0.5 is sRGB 188, not 128: averaging happened before encoding.
+    assert_eq!(px(&render(&scene).unwrap(), 0, 0), [188, 188, 188]);
+}
+
+#[test]
+fn layers_sum_to_the_total() {
+    let m = Material {
+        k_e: Rgb::splat(0.05),
+        k_a: Rgb::splat(0.3),
+        k_d: Rgb::splat(0.6),
+        k_s: Rgb::splat(0.4),
+        alpha: 16.0,
+    };
+    let light = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional {
+            direction: DVec3::new(-1.0, -1.0, -1.0).normalize(),
+        },
+    };
+    let mut scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 48);
+    scene.ambient = Rgb::splat(0.2);
+    scene.image.samples = 3;
+    let layers = [
+        Layer::Total,
+        Layer::Term(Term::Emission),
+        Layer::Term(Term::Ambient),
+        Layer::Term(Term::Diffuse),
+        Layer::Term(Term::Specular),
+    ];
+    let imgs = render_linear(&scene, &layers).unwrap();
+    for i in 0..imgs[0].pixels.len() {
+        let hit_sum: Rgb = imgs[1..].iter().map(|img| img.pixels[i]).sum();
+        // Background (black) appears in every layer, so the sum equals the total.
+        assert!((hit_sum - imgs[0].pixels[i]).abs().max_element() < 1e-12);
+    }
+}
+
+#[test]
+fn identical_bytes_whatever_the_thread_count() {
+    let m = Material {
+        k_d: Rgb::splat(0.7),
+        k_s: Rgb::splat(0.5),
+        alpha: 40.0,
+        ..Material::default()
+    };
+    let mut scene = scene_with(
+        vec![sphere_object(DVec3::ZERO, 1.0, m)],
+        vec![head_on_light()],
+        96,
+    );
+    scene.image.samples = 2;
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| render(&scene).unwrap()).data().to_vec()
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(7));
+}
+
+fn polygonal(shading: Shading, segments: usize, rings: usize) -> Scene {
+    let poly = PolySphere::new(
+        Sphere {
+            center: DVec3::ZERO,
+            radius: 1.0,
+        },
+        segments,
+        rings,
+    );
+    let m = Material {
+        k_d: Rgb::splat(0.8),
+        k_s: Rgb::splat(0.4),
+        alpha: 20.0,
+        ..Material::default()
+    };
+    let light = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional {
+            direction: DVec3::new(-0.5, -0.6, -1.0).normalize(),
+        },
+    };
+    scene_with(
+        vec![Object {
+            surface: Surface::Polygonal(poly),
+            material: m,
+            shading,
+        }],
+        vec![light],
+        80,
+    )
+}
+
+#[test]
+fn flat_shading_is_one_colour_per_polygon() {
+    let scene = polygonal(Shading::Flat, 10, 6);
+    let prepared = Prepared::new(&scene);
+    let Precomputed::PerFace(faces) = &prepared.precomputed[0] else {
+        panic!("flat precomputes per face")
+    };
+    let aspect = 1.0;
+    for j in 0..80 {
+        for i in 0..80 {
+            let (u, v) = sample_uv(i, j, 0, 0, 1, 80, 80);
+            let ray = scene.camera.ray(u, v, aspect);
+            let Some(hit) = scene.objects[0].surface.intersect(&ray) else {
+                continue;
+            };
+            let t = prepared.trace(&ray).unwrap();
+            assert_eq!(t, faces[hit.patch.unwrap().face]);
+        }
+    }
+}
+
+#[test]
+fn gouraud_and_phong_agree_at_vertices_and_differ_inside() {
+    let g = polygonal(Shading::Gouraud, 12, 8);
+    let p = polygonal(Shading::Phong, 12, 8);
+    let (pg, pp) = (Prepared::new(&g), Prepared::new(&p));
+    let Surface::Polygonal(poly) = &g.objects[0].surface else {
+        unreachable!()
+    };
+    // A ray straight at a front vertex.
+    let v = poly
+        .vertices
+        .iter()
+        .copied()
+        .find(|v| v.z > 0.5 && v.y.abs() > 0.1)
+        .unwrap();
+    let ray = Ray {
+        origin: v + DVec3::Z * 5.0,
+        dir: -DVec3::Z,
+    };
+    let (tg, tp) = (pg.trace(&ray).unwrap(), pp.trace(&ray).unwrap());
+    assert!((tg.total() - tp.total()).abs().max_element() < 1e-9);
+    // The images as a whole differ (Gouraud smears the highlight).
+    assert_ne!(render(&g).unwrap().data(), render(&p).unwrap().data());
+}
+
+#[test]
+fn unit_sphere_from_a_million_units_shades_like_from_ten() {
+    let m = Material {
+        k_d: Rgb::splat(0.6),
+        k_s: Rgb::splat(0.4),
+        alpha: 30.0,
+        ..Material::default()
+    };
+    let light = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional {
+            direction: DVec3::new(-1.0, -1.0, -2.0).normalize(),
+        },
+    };
+    let near = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64);
+    let mut far = near.clone();
+    far.camera = Camera::look_at(
+        DVec3::new(0.0, 0.0, 1e6),
+        DVec3::ZERO,
+        DVec3::Y,
+        Projection::Orthographic { view_height: 2.5 },
+    )
+    .unwrap();
+    assert_eq!(render(&near).unwrap().data(), render(&far).unwrap().data());
+}
+
+#[test]
+fn spheres_of_radius_1e_minus_6_and_1e6_look_alike() {
+    let m = Material {
+        k_d: Rgb::splat(0.6),
+        k_s: Rgb::splat(0.4),
+        alpha: 30.0,
+        ..Material::default()
+    };
+    let light = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional {
+            direction: DVec3::new(-1.0, -1.0, -2.0).normalize(),
+        },
+    };
+    let reference = render(&scene_with(
+        vec![sphere_object(DVec3::ZERO, 1.0, m)],
+        vec![light],
+        64,
+    ))
+    .unwrap();
+    for r in [1e-6, 1e6] {
+        let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![light], 64);
+        s.camera = Camera::look_at(
+            DVec3::new(0.0, 0.0, 10.0 * r),
+            DVec3::ZERO,
+            DVec3::Y,
+            Projection::Orthographic {
+                view_height: 2.5 * r,
+            },
+        )
+        .unwrap();
+        let img = render(&s).unwrap();
+        let max_diff = img
+            .data()
+            .iter()
+            .zip(reference.data())
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap();
+        assert!(max_diff <= 1, "radius {r}: {max_diff} levels");
+    }
+}
+
+#[test]
+fn hostile_values_give_no_nan_born_pixels() {
+    // Shininess 0 and 1e6, a light on the surface, one inside, a spot near 180°, a
+    // thousand bright lights: every pixel finite, clamped, never wrapped to dark.
+    let shiny = Material {
+        k_d: Rgb::splat(0.5),
+        k_s: Rgb::ONE,
+        alpha: 1e6,
+        ..Material::default()
+    };
+    let matte = Material {
+        k_s: Rgb::ONE,
+        alpha: 0.0,
+        ..Material::default()
+    };
+    let mut lights = vec![
+        Light {
+            intensity: Rgb::ONE,
+            emitter: Emitter::Point {
+                position: DVec3::new(0.0, 0.0, 1.0),
+                attenuation: Attenuation::default(),
+            },
+        },
+        Light {
+            intensity: Rgb::ONE,
+            emitter: Emitter::Point {
+                position: DVec3::new(0.1, 0.0, 0.0),
+                attenuation: Attenuation::default(),
+            },
+        },
+        Light {
+            intensity: Rgb::ONE,
+            emitter: Emitter::Spot {
+                position: DVec3::new(0.0, 0.0, 5.0),
+                attenuation: Attenuation::default(),
+                cone: SpotCone::new(-DVec3::Z, 0.0, 179.9999f64.to_radians()).unwrap(),
+            },
+        },
+    ];
+    lights.extend((0..1000).map(|_| head_on_light()));
+    let objects = vec![
+        sphere_object(DVec3::new(-0.6, 0.0, 0.0), 0.5, shiny),
+        sphere_object(DVec3::new(0.6, 0.0, 0.0), 0.5, matte),
+    ];
+    let scene = scene_with(objects, lights, 40);
+    let linear = render_linear(&scene, &[Layer::Total]).unwrap().remove(0);
+    assert!(
+        linear
+            .pixels
+            .iter()
+            .all(|p| p.is_finite() && p.min_element() >= 0.0)
+    );
+    let img = render(&scene).unwrap();
+    let (cx, cy) = (
+        scene
+            .camera
+            .project(DVec3::new(0.6, 0.0, 0.5), 40.0, 40.0)
+            .unwrap()
+            .x as u32,
+        20,
+    );
+    assert_eq!(px(&img, cx, cy), [255, 255, 255]);
+}
+
+#[test]
+fn nearest_object_wins() {
+    let red = Material {
+        k_e: Rgb::new(1.0, 0.0, 0.0),
+        k_d: Rgb::ZERO,
+        ..Material::default()
+    };
+    let blue = Material {
+        k_e: Rgb::new(0.0, 0.0, 1.0),
+        k_d: Rgb::ZERO,
+        ..Material::default()
+    };
+    let scene = scene_with(
+        vec![
+            sphere_object(DVec3::ZERO, 1.0, red),
+            sphere_object(DVec3::new(0.0, 0.0, 2.0), 0.5, blue),
+        ],
+        vec![],
+        21,
+    );
+    assert_eq!(px(&render(&scene).unwrap(), 10, 10), [0, 0, 255]);
+}

@@ -1,0 +1,131 @@
+//! A scene: checked domain types the renderer takes as they are.
+//!
+//! [`Scene::from_toml`] parses and validates a scene file completely first (the
+//! [`file`] module), so the renderer never meets a value it must guess about.
+
+pub mod file;
+
+use crate::camera::{Camera, Projection};
+use crate::color::Encoding;
+use crate::lighting::{Light, Material, Rgb, SpecularModel};
+use crate::surface::Surface;
+use glam::DVec3;
+
+pub use file::LoadOptions;
+
+/// Where a polygonal sphere's lighting is evaluated (the lesson of figures 1 and 12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// Once per polygon, with its plane normal, at its centroid.
+    Flat,
+    /// At the vertices, with the sphere's normals; intensities interpolated.
+    Gouraud,
+    /// Per pixel, with the vertex normals interpolated and renormalised. For analytic
+    /// surfaces, per pixel with the exact normal (the only choice there).
+    #[default]
+    Phong,
+}
+
+/// A surface with its material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// The geometry.
+    pub surface: Surface,
+    /// k_e, k_a, k_d, k_s, α.
+    pub material: Material,
+    /// Where lighting is evaluated; only polygonal spheres use anything but `Phong`.
+    pub shading: Shading,
+}
+
+/// Output size, supersampling and encoding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ImageSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// n: n × n regular supersamples per pixel.
+    pub samples: u32,
+    /// sRGB or linear output.
+    pub encoding: Encoding,
+}
+
+impl Default for ImageSettings {
+    /// 512 × 512, 1 sample, sRGB.
+    fn default() -> Self {
+        ImageSettings {
+            width: 512,
+            height: 512,
+            samples: 1,
+            encoding: Encoding::Srgb,
+        }
+    }
+}
+
+/// Everything a render needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Phong or Blinn-Phong specular.
+    pub model: SpecularModel,
+    /// I_a, the ambient intensity.
+    pub ambient: Rgb,
+    /// Linear colour where no object is hit.
+    pub background: Rgb,
+    /// Size, samples, encoding.
+    pub image: ImageSettings,
+    /// The view.
+    pub camera: Camera,
+    /// Objects; the nearest hit wins.
+    pub objects: Vec<Object>,
+    /// Lights j = 1..m.
+    pub lights: Vec<Light>,
+}
+
+impl Default for Scene {
+    /// An empty scene with the scene file's defaults: Blinn-Phong, no ambient, black
+    /// background, 512², orthographic camera at (0, 0, 10) looking at the origin, 2.5 tall.
+    fn default() -> Self {
+        Scene {
+            model: SpecularModel::BlinnPhong,
+            ambient: Rgb::ZERO,
+            background: Rgb::ZERO,
+            image: ImageSettings::default(),
+            camera: default_camera(),
+            objects: Vec::new(),
+            lights: Vec::new(),
+        }
+    }
+}
+
+/// The default camera: orthographic, eye (0, 0, 10), target the origin, up +y, 2.5 tall.
+#[must_use]
+pub fn default_camera() -> Camera {
+    Camera::look_at(
+        DVec3::new(0.0, 0.0, 10.0),
+        DVec3::ZERO,
+        DVec3::Y,
+        Projection::Orthographic { view_height: 2.5 },
+    )
+    .expect("the default camera is not degenerate")
+}
+
+impl Scene {
+    /// Parses and validates a scene file's text; `name` is used in error messages and
+    /// `options` says where heightmap paths may lead.
+    ///
+    /// # Errors
+    /// [`crate::Error::Syntax`] for TOML and type errors (with line and column),
+    /// [`crate::Error::Invalid`] for values out of range (with the key path), and
+    /// heightmap read errors.
+    pub fn from_toml(text: &str, name: &str, options: &LoadOptions) -> crate::Result<Scene> {
+        file::parse(text, name, options)
+    }
+
+    /// Reads and validates a scene file; heightmap paths are relative to its folder.
+    ///
+    /// # Errors
+    /// As [`Scene::from_toml`], and [`crate::Error::Io`] when the file cannot be read.
+    pub fn load(path: &std::path::Path, allow_outside_paths: bool) -> crate::Result<Scene> {
+        file::load(path, allow_outside_paths)
+    }
+}

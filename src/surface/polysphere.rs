@@ -1,0 +1,379 @@
+//! A UV-tessellated sphere: `segments` meridians × `rings` latitude bands, vertices on the
+//! sphere, the poles on ±y. Bands next to a pole are triangles, the others planar quads
+//! (isosceles trapezoids), so the polyhedron is convex and its silhouette is the polygon
+//! outline, not the circle.
+//!
+//! Intersection uses convexity: a ray enters a convex polyhedron through the front-facing
+//! face plane it crosses last. Only faces near the point where the ray enters the
+//! circumscribed sphere can be that face, so only those are tested; the hit is then
+//! verified to lie inside the chosen face, which is exact (a point on a face's polygon is on
+//! the polyhedron).
+
+use super::{Hit, Patch, Ray, Sphere};
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// One polygon of the tessellation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    /// Vertex indices, counter-clockwise seen from outside; 3 or 4 of them.
+    pub vertices: Vec<usize>,
+    /// Outward unit plane normal (the flat-shading normal).
+    pub normal: DVec3,
+    /// Plane offset: normal·P for every point P of the face.
+    pub offset: f64,
+    /// Mean of the vertices, where flat shading evaluates the lighting.
+    pub centroid: DVec3,
+}
+
+/// A polygonal sphere.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PolySphere {
+    /// The circumscribed sphere; every vertex lies on it.
+    pub sphere: Sphere,
+    /// Meridians (≥ 3).
+    pub segments: usize,
+    /// Latitude bands (≥ 2).
+    pub rings: usize,
+    /// Vertex positions: the north pole, rings−1 rings of `segments` each, the south pole.
+    pub vertices: Vec<DVec3>,
+    /// Faces, band by band from the north pole, `segments` per band.
+    pub faces: Vec<Face>,
+}
+
+/// Below these counts every face is tested (the neighbourhood would cover most anyway).
+const BRUTE_SEGMENTS: usize = 12;
+const BRUTE_RINGS: usize = 6;
+/// How many bands / segments either side of the entry cell are candidates.
+const REACH: isize = 2;
+
+impl PolySphere {
+    /// Tessellates `sphere`. Preconditions: segments ≥ 3, rings ≥ 2 (the scene validator
+    /// checks them).
+    #[must_use]
+    pub fn new(sphere: Sphere, segments: usize, rings: usize) -> PolySphere {
+        let vertices = uv_vertices(&sphere, segments, rings);
+        let mut poly = PolySphere {
+            sphere,
+            segments,
+            rings,
+            vertices,
+            faces: Vec::new(),
+        };
+        poly.faces = (0..rings)
+            .flat_map(|band| (0..segments).map(move |seg| (band, seg)))
+            .map(|(band, seg)| poly.make_face(band, seg))
+            .collect();
+        poly
+    }
+
+    /// Index of vertex `seg` on ring `ring` (0 = north pole, `rings` = south pole).
+    fn vertex_index(&self, ring: usize, seg: usize) -> usize {
+        if ring == 0 {
+            0
+        } else if ring == self.rings {
+            self.vertices.len() - 1
+        } else {
+            1 + (ring - 1) * self.segments + seg % self.segments
+        }
+    }
+
+    fn make_face(&self, band: usize, seg: usize) -> Face {
+        let mut ids = vec![
+            self.vertex_index(band, seg),
+            self.vertex_index(band + 1, seg),
+            self.vertex_index(band + 1, seg + 1),
+            self.vertex_index(band, seg + 1),
+        ];
+        ids.dedup();
+        if ids.first() == ids.last() {
+            ids.pop();
+        }
+        let pts: Vec<DVec3> = ids.iter().map(|&i| self.vertices[i]).collect();
+        let centroid = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
+        let mut normal = newell_normal(&pts);
+        if normal.dot(centroid - self.sphere.center) < 0.0 {
+            normal = -normal;
+            ids.reverse();
+        }
+        Face {
+            offset: normal.dot(pts[0]),
+            vertices: ids,
+            normal,
+            centroid,
+        }
+    }
+
+    /// Unit normal of the smooth sphere at vertex `i` (what Gouraud and Phong interpolate).
+    #[must_use]
+    pub fn vertex_normal(&self, i: usize) -> DVec3 {
+        (self.vertices[i] - self.sphere.center).normalize()
+    }
+
+    /// The first hit with t > 0 on the polyhedron, with its face and barycentric coordinates.
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let crossing = self.sphere.crossing(ray)?;
+        if crossing.t[1] <= 0.0 {
+            return None;
+        }
+        let (band, seg) = self.cell_of(crossing.offset[0]);
+        let mut best: Option<(f64, usize)> = None;
+        self.for_each_candidate(band, seg, |f| {
+            let face = &self.faces[f];
+            let denom = face.normal.dot(ray.dir);
+            if denom < 0.0 {
+                let t = (face.offset - face.normal.dot(ray.origin)) / denom;
+                if best.is_none_or(|(bt, _)| t > bt) {
+                    best = Some((t, f));
+                }
+            }
+        });
+        let (t, f) = best?;
+        let point = ray.at(t);
+        if t <= 0.0 || !self.face_contains(f, point) {
+            return None;
+        }
+        let face = &self.faces[f];
+        let patch = self.patch(f, point);
+        Some(Hit {
+            t,
+            point,
+            normal: face.normal,
+            patch: Some(patch),
+        })
+    }
+
+    /// The (band, segment) cell containing the direction of `offset` from the centre.
+    fn cell_of(&self, offset: DVec3) -> (usize, usize) {
+        let r = offset.length().max(f64::MIN_POSITIVE);
+        let theta = (offset.y / r).clamp(-1.0, 1.0).acos();
+        let phi = offset.z.atan2(offset.x).rem_euclid(2.0 * PI);
+        let band = ((theta / PI * self.rings as f64) as usize).min(self.rings - 1);
+        let seg = ((phi / (2.0 * PI) * self.segments as f64) as usize).min(self.segments - 1);
+        (band, seg)
+    }
+
+    /// Calls `visit` with every face that can be the entry face of a ray entering the
+    /// circumscribed sphere in cell (band, seg).
+    fn for_each_candidate(&self, band: usize, seg: usize, mut visit: impl FnMut(usize)) {
+        if self.segments <= BRUTE_SEGMENTS || self.rings <= BRUTE_RINGS {
+            (0..self.faces.len()).for_each(visit);
+            return;
+        }
+        let (rings, segments) = (self.rings as isize, self.segments as isize);
+        let lo = (band as isize - REACH).max(0);
+        let hi = (band as isize + REACH).min(rings - 1);
+        for b in lo..=hi {
+            // Near a pole every meridian converges: take the whole band.
+            let near_pole = b <= REACH || b >= rings - 1 - REACH;
+            if near_pole {
+                (0..segments).for_each(|s| visit((b * segments + s) as usize));
+            } else {
+                for ds in -REACH..=REACH {
+                    let s = (seg as isize + ds).rem_euclid(segments);
+                    visit((b * segments + s) as usize);
+                }
+            }
+        }
+    }
+
+    /// Whether `p`, on face `f`'s plane, lies inside its polygon (edges included, with a
+    /// tolerance of 1e-12 of the radius).
+    fn face_contains(&self, f: usize, p: DVec3) -> bool {
+        let face = &self.faces[f];
+        let eps = 1e-12 * self.sphere.radius * self.sphere.radius;
+        let n = face.vertices.len();
+        (0..n).all(|i| {
+            let a = self.vertices[face.vertices[i]];
+            let b = self.vertices[face.vertices[(i + 1) % n]];
+            (b - a).cross(p - a).dot(face.normal) >= -eps
+        })
+    }
+
+    /// The triangle of face `f` that contains `p` (a quad is split along its first
+    /// diagonal) and `p`'s barycentric coordinates in it.
+    fn patch(&self, f: usize, p: DVec3) -> Patch {
+        let face = &self.faces[f];
+        let v = &face.vertices;
+        let tri = if v.len() == 3 {
+            [v[0], v[1], v[2]]
+        } else {
+            let (a, c) = (self.vertices[v[0]], self.vertices[v[2]]);
+            if (c - a).cross(p - a).dot(face.normal) >= 0.0 {
+                [v[0], v[2], v[3]]
+            } else {
+                [v[0], v[1], v[2]]
+            }
+        };
+        let [a, b, c] = tri.map(|i| self.vertices[i]);
+        let n = face.normal;
+        let area = (b - a).cross(c - a).dot(n);
+        let wa = (c - b).cross(p - b).dot(n) / area;
+        let wb = (a - c).cross(p - c).dot(n) / area;
+        let bary = [wa, wb, 1.0 - wa - wb];
+        Patch {
+            face: f,
+            vertices: tri,
+            bary,
+        }
+    }
+}
+
+/// Vertices of the UV sphere: poles on ±y, ring i at polar angle π·i/rings, meridian j at
+/// azimuth 2π·j/segments measured from +x towards +z.
+fn uv_vertices(sphere: &Sphere, segments: usize, rings: usize) -> Vec<DVec3> {
+    let mut v = vec![sphere.center + sphere.radius * DVec3::Y];
+    for i in 1..rings {
+        let theta = PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let phi = 2.0 * PI * j as f64 / segments as f64;
+            let dir = DVec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                theta.sin() * phi.sin(),
+            );
+            v.push(sphere.center + sphere.radius * dir);
+        }
+    }
+    v.push(sphere.center - sphere.radius * DVec3::Y);
+    v
+}
+
+/// Newell's polygon normal, normalised.
+fn newell_normal(pts: &[DVec3]) -> DVec3 {
+    let n = pts.len();
+    let sum: DVec3 = (0..n).map(|i| pts[i].cross(pts[(i + 1) % n])).sum();
+    sum.normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::assert_close;
+
+    fn unit(segments: usize, rings: usize) -> PolySphere {
+        PolySphere::new(
+            Sphere {
+                center: DVec3::new(0.5, -0.25, 0.0),
+                radius: 1.0,
+            },
+            segments,
+            rings,
+        )
+    }
+
+    /// The exact entry over all faces (convex polyhedron as an intersection of half-spaces).
+    fn brute(p: &PolySphere, ray: &Ray) -> Option<(f64, usize)> {
+        let (mut t_in, mut t_out, mut face) = (f64::NEG_INFINITY, f64::INFINITY, usize::MAX);
+        for (i, f) in p.faces.iter().enumerate() {
+            let denom = f.normal.dot(ray.dir);
+            let t = (f.offset - f.normal.dot(ray.origin)) / denom;
+            if denom < 0.0 && t > t_in {
+                (t_in, face) = (t, i);
+            } else if denom > 0.0 && t < t_out {
+                t_out = t;
+            }
+        }
+        (t_in <= t_out && t_in > 0.0).then_some((t_in, face))
+    }
+
+    #[test]
+    fn counts_and_planarity() {
+        let p = unit(16, 8);
+        assert_eq!(p.vertices.len(), 2 + 7 * 16);
+        assert_eq!(p.faces.len(), 16 * 8);
+        for f in &p.faces {
+            assert!(f.vertices.len() == 3 || f.vertices.len() == 4);
+            for &v in &f.vertices {
+                assert_close(f.normal.dot(p.vertices[v]), f.offset, 1e-12);
+            }
+            assert!(f.normal.dot(f.centroid - p.sphere.center) > 0.0);
+        }
+    }
+
+    #[test]
+    fn polyhedron_is_convex() {
+        let p = unit(20, 9);
+        for f in &p.faces {
+            for v in &p.vertices {
+                assert!(f.normal.dot(*v) <= f.offset + 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn neighbourhood_search_matches_brute_force() {
+        for (segments, rings) in [(6, 4), (16, 8), (32, 16), (64, 32), (128, 64)] {
+            let p = unit(segments, rings);
+            let mut hits = 0;
+            for i in 0..4000 {
+                let k = f64::from(i);
+                let dir =
+                    DVec3::new((k * 0.37).sin() * 0.3, (k * 0.11).cos() * 0.3, -1.0).normalize();
+                let origin = p.sphere.center
+                    + DVec3::new((k * 0.713).sin() * 1.05, (k * 1.37).cos() * 1.05, 6.0);
+                let ray = Ray { origin, dir };
+                let got = p.intersect(&ray).map(|h| (h.t, h.patch.unwrap().face));
+                let want = brute(&p, &ray);
+                match (got, want) {
+                    (Some((t, f)), Some((tw, fw))) => {
+                        assert_close(t, tw, 1e-9);
+                        assert!(f == fw || (t - tw).abs() < 1e-12, "face {f} vs {fw}");
+                        hits += 1;
+                    }
+                    (None, None) => {}
+                    other => panic!("{segments}×{rings} ray {i}: {other:?}"),
+                }
+            }
+            assert!(hits > 300, "{segments}×{rings}: only {hits} hits");
+        }
+    }
+
+    #[test]
+    fn silhouette_is_the_polygon_not_the_circle() {
+        // 8 segments: at the equator the silhouette seen from +z is at the vertices (x = ±1)
+        // only where a vertex is; between vertices the polygon is inside the circle.
+        let p = PolySphere::new(
+            Sphere {
+                center: DVec3::ZERO,
+                radius: 1.0,
+            },
+            8,
+            8,
+        );
+        let ray_at = |x: f64, y: f64| Ray {
+            origin: DVec3::new(x, y, 5.0),
+            dir: -DVec3::Z,
+        };
+        // Vertex at azimuth 0 is (1, 0, 0): a ray at x = 0.99 on the equator hits.
+        assert!(p.intersect(&ray_at(0.99, 0.0)).is_some());
+        // Near 22.5° up the silhouette is at the band's chord: cos(22.5°)·... < circle.
+        let y = 0.95 * (PI / 8.0).sin();
+        let circle_x = (1.0 - y * y).sqrt();
+        assert!(p.intersect(&ray_at(circle_x - 1e-3, y)).is_none());
+    }
+
+    #[test]
+    fn barycentrics_reproduce_the_point() {
+        let p = unit(24, 12);
+        for i in 0..500 {
+            let k = f64::from(i);
+            let origin =
+                p.sphere.center + DVec3::new((k * 0.3).sin() * 0.9, (k * 0.7).cos() * 0.9, 4.0);
+            let ray = Ray {
+                origin,
+                dir: -DVec3::Z,
+            };
+            let Some(hit) = p.intersect(&ray) else {
+                continue;
+            };
+            let patch = hit.patch.unwrap();
+            let q: DVec3 = (0..3)
+                .map(|j| patch.bary[j] * p.vertices[patch.vertices[j]])
+                .sum();
+            assert!((q - hit.point).length() < 1e-12);
+            assert!(patch.bary.iter().all(|&w| w > -1e-9), "{:?}", patch.bary);
+        }
+    }
+}
