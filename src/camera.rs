@@ -46,13 +46,7 @@ impl Camera {
         let forward = (target - eye).try_normalize()?;
         let right = forward.cross(up).try_normalize()?;
         let up = right.cross(forward);
-        Some(Camera {
-            eye,
-            forward,
-            right,
-            up,
-            projection,
-        })
+        Some(Camera { eye, forward, right, up, projection })
     }
 
     /// The ray through image-plane point (u, v) ∈ [−½, ½]², for an image of `aspect` = W/H.
@@ -60,18 +54,13 @@ impl Camera {
     pub fn ray(&self, u: f64, v: f64, aspect: f64) -> Ray {
         match self.projection {
             Projection::Orthographic { view_height } => Ray {
-                origin: self.eye
-                    + (u * aspect * view_height) * self.right
-                    + (v * view_height) * self.up,
+                origin: self.eye + (u * aspect * view_height) * self.right + (v * view_height) * self.up,
                 dir: self.forward,
             },
             Projection::Perspective { fov_y } => {
                 let h = 2.0 * (0.5 * fov_y).tan();
                 let d = self.forward + (u * aspect * h) * self.right + (v * h) * self.up;
-                Ray {
-                    origin: self.eye,
-                    dir: d.normalize(),
-                }
+                Ray { origin: self.eye, dir: d.normalize() }
             }
         }
     }
@@ -81,9 +70,7 @@ impl Camera {
     pub fn view_vector(&self, p: DVec3) -> DVec3 {
         match self.projection {
             Projection::Orthographic { .. } => -self.forward,
-            Projection::Perspective { .. } => {
-                (self.eye - p).try_normalize().unwrap_or(-self.forward)
-            }
+            Projection::Perspective { .. } => (self.eye - p).try_normalize().unwrap_or(-self.forward),
         }
     }
 
@@ -96,9 +83,7 @@ impl Camera {
         let rel = p - self.eye;
         let (x, y, z) = (rel.dot(self.right), rel.dot(self.up), rel.dot(self.forward));
         let (u, v) = match self.projection {
-            Projection::Orthographic { view_height } => {
-                (x / (aspect * view_height), y / view_height)
-            }
+            Projection::Orthographic { view_height } => (x / (aspect * view_height), y / view_height),
             Projection::Perspective { fov_y } => {
                 if z <= 0.0 {
                     return None;
@@ -126,13 +111,7 @@ mod tests {
     use crate::testutil::{assert_close, assert_vec_close};
 
     fn front(projection: Projection) -> Camera {
-        Camera::look_at(
-            DVec3::new(0.0, 0.0, 10.0),
-            DVec3::ZERO,
-            DVec3::Y,
-            projection,
-        )
-        .unwrap()
+        Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y, projection).unwrap()
     }
 
     #[test]
@@ -167,9 +146,7 @@ mod tests {
 
     #[test]
     fn perspective_top_edge_is_half_the_field_of_view() {
-        let c = front(Projection::Perspective {
-            fov_y: 60f64.to_radians(),
-        });
+        let c = front(Projection::Perspective { fov_y: 60f64.to_radians() });
         let r = c.ray(0.0, 0.5, 1.0);
         assert_close(r.dir.angle_between(-DVec3::Z), 30f64.to_radians(), 1e-12);
         assert_vec_close(c.view_vector(DVec3::new(0.0, 0.0, 5.0)), DVec3::Z, 0.0);
@@ -177,17 +154,12 @@ mod tests {
 
     #[test]
     fn project_inverts_ray() {
-        for projection in [
-            Projection::Orthographic { view_height: 3.0 },
-            Projection::Perspective { fov_y: 0.7 },
-        ] {
-            let c = Camera::look_at(
-                DVec3::new(1.0, 4.0, 6.0),
-                DVec3::new(0.0, 0.5, 0.0),
-                DVec3::Z,
-                projection,
-            )
-            .unwrap();
+        for projection in
+            [Projection::Orthographic { view_height: 3.0 }, Projection::Perspective { fov_y: 0.7 }]
+        {
+            let c =
+                Camera::look_at(DVec3::new(1.0, 4.0, 6.0), DVec3::new(0.0, 0.5, 0.0), DVec3::Z, projection)
+                    .unwrap();
             let (u, v) = sample_uv(37, 11, 0, 0, 1, 64, 48);
             let r = c.ray(u, v, 64.0 / 48.0);
             let px = c.project(r.at(3.0), 64.0, 48.0).unwrap();

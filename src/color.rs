@@ -16,21 +16,13 @@ pub enum Encoding {
 /// 12.92·x for x ≤ 0.0031308, else 1.055·x^(1/2.4) − 0.055.
 #[must_use]
 pub fn srgb_oetf(x: f64) -> f64 {
-    if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
+    if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// The inverse of [`srgb_oetf`]: an sRGB value in [0, 1] back to linear.
 #[must_use]
 pub fn srgb_eotf(v: f64) -> f64 {
-    if v <= 0.040_45 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
+    if v <= 0.040_45 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
 /// Clamps a linear value to [0, 1]; NaN (which the model never produces) becomes 0.
@@ -53,11 +45,7 @@ pub fn encode_channel(x: f64, encoding: Encoding) -> u8 {
 /// A linear RGB colour to its three 8-bit levels.
 #[must_use]
 pub fn encode_rgb(c: Rgb, encoding: Encoding) -> [u8; 3] {
-    [
-        encode_channel(c.x, encoding),
-        encode_channel(c.y, encoding),
-        encode_channel(c.z, encoding),
-    ]
+    [encode_channel(c.x, encoding), encode_channel(c.y, encoding), encode_channel(c.z, encoding)]
 }
 
 /// An 8-bit level back to linear (the exact inverse of the encoding, before rounding).
@@ -110,10 +98,7 @@ mod tests {
     fn decode_inverts_encode_at_every_level() {
         for encoding in [Encoding::Srgb, Encoding::Linear] {
             for level in 0..=255u8 {
-                assert_eq!(
-                    encode_channel(decode_channel(level, encoding), encoding),
-                    level
-                );
+                assert_eq!(encode_channel(decode_channel(level, encoding), encoding), level);
             }
         }
     }

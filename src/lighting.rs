@@ -47,13 +47,7 @@ pub struct Material {
 impl Default for Material {
     /// The scene file's defaults: grey diffuse (k_d = 0.8), nothing else, α = 32.
     fn default() -> Self {
-        Material {
-            k_e: Rgb::ZERO,
-            k_a: Rgb::ZERO,
-            k_d: Rgb::splat(0.8),
-            k_s: Rgb::ZERO,
-            alpha: 32.0,
-        }
+        Material { k_e: Rgb::ZERO, k_a: Rgb::ZERO, k_d: Rgb::splat(0.8), k_s: Rgb::ZERO, alpha: 32.0 }
     }
 }
 
@@ -100,11 +94,7 @@ pub struct Attenuation {
 impl Default for Attenuation {
     /// No attenuation: [1, 0, 0].
     fn default() -> Self {
-        Attenuation {
-            a0: 1.0,
-            a1: 0.0,
-            a2: 0.0,
-        }
+        Attenuation { a0: 1.0, a1: 0.0, a2: 0.0 }
     }
 }
 
@@ -241,34 +231,18 @@ impl Light {
     #[must_use]
     pub fn incidence(&self, p: DVec3) -> Option<Incidence> {
         match self.emitter {
-            Emitter::Directional { direction } => Some(Incidence {
-                L: -direction,
-                factor: 1.0,
-            }),
-            Emitter::Point {
-                position,
-                attenuation,
-            } => {
+            Emitter::Directional { direction } => Some(Incidence { L: -direction, factor: 1.0 }),
+            Emitter::Point { position, attenuation } => {
                 let (L, d) = towards(position, p)?;
-                Some(Incidence {
-                    L,
-                    factor: attenuation_at(&attenuation, d),
-                })
+                Some(Incidence { L, factor: attenuation_at(&attenuation, d) })
             }
-            Emitter::Spot {
-                position,
-                attenuation,
-                cone,
-            } => {
+            Emitter::Spot { position, attenuation, cone } => {
                 let (L, d) = towards(position, p)?;
                 let f_spot = cone.falloff(cone.one_minus_cos(-L));
                 if f_spot == 0.0 {
                     return None;
                 }
-                Some(Incidence {
-                    L,
-                    factor: attenuation_at(&attenuation, d) * f_spot,
-                })
+                Some(Incidence { L, factor: attenuation_at(&attenuation, d) * f_spot })
             }
         }
     }
@@ -278,20 +252,12 @@ impl Light {
 fn towards(position: DVec3, p: DVec3) -> Option<(DVec3, f64)> {
     let to_light = position - p;
     let d = to_light.length();
-    if d > 0.0 && d.is_finite() {
-        Some((to_light / d, d))
-    } else {
-        None
-    }
+    if d > 0.0 && d.is_finite() { Some((to_light / d, d)) } else { None }
 }
 
 /// f_att(d), skipping the work when it is constant.
 fn attenuation_at(attenuation: &Attenuation, d: f64) -> f64 {
-    if attenuation.is_constant() {
-        1.0 / attenuation.a0
-    } else {
-        attenuation.factor(d)
-    }
+    if attenuation.is_constant() { 1.0 / attenuation.a0 } else { attenuation.factor(d) }
 }
 
 /// The four terms of the model at one point; [`Terms::total`] is their sum.
@@ -410,11 +376,8 @@ pub struct Lighting<'a> {
 /// factor where k_s = 0, no light loop when both are 0.
 #[must_use]
 pub fn shade(p: DVec3, N: DVec3, V: DVec3, material: &Material, lighting: &Lighting) -> Terms {
-    let mut terms = Terms {
-        emission: material.k_e,
-        ambient: material.k_a * lighting.I_a,
-        ..Terms::default()
-    };
+    let mut terms =
+        Terms { emission: material.k_e, ambient: material.k_a * lighting.I_a, ..Terms::default() };
     let has_diffuse = material.k_d != Rgb::ZERO;
     let has_specular = material.k_s != Rgb::ZERO;
     if !has_diffuse && !has_specular {

@@ -93,15 +93,9 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
     }
     let mut layers = vec![(Layer::Total, args.output.clone())];
     if args.terms {
-        let emits = scene
-            .objects
-            .iter()
-            .any(|o| o.material.k_e != glam::DVec3::ZERO);
-        let mut terms = vec![
-            (Term::Ambient, "ambient"),
-            (Term::Diffuse, "diffuse"),
-            (Term::Specular, "specular"),
-        ];
+        let emits = scene.objects.iter().any(|o| o.material.k_e != glam::DVec3::ZERO);
+        let mut terms =
+            vec![(Term::Ambient, "ambient"), (Term::Diffuse, "diffuse"), (Term::Specular, "specular")];
         if emits {
             terms.insert(0, (Term::Emission, "emission"));
         }
@@ -121,13 +115,7 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
 
 /// OUT.png → OUT.<name>.png.
 fn sibling(out: &Path, name: &str) -> PathBuf {
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = out
-        .extension()
-        .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "png".into());
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = out.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
     out.with_file_name(format!("{stem}.{name}.{ext}"))
 }

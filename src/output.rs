@@ -18,11 +18,7 @@ use tiny_skia::Pixmap;
 pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
     let opaque = pixmap.pixels().iter().all(|p| p.alpha() == 255);
     let (data, colour) = if opaque {
-        let rgb: Vec<u8> = pixmap
-            .data()
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect();
+        let rgb: Vec<u8> = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
         (rgb, ExtendedColorType::Rgb8)
     } else {
         (pixmap.clone().take_demultiplied(), ExtendedColorType::Rgba8)
@@ -30,10 +26,7 @@ pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     PngEncoder::new_with_quality(&mut out, CompressionType::Default, FilterType::Adaptive)
         .write_image(&data, pixmap.width(), pixmap.height(), colour)
-        .map_err(|e| Error::Image {
-            path: PathBuf::from("<png>"),
-            message: e.to_string(),
-        })?;
+        .map_err(|e| Error::Image { path: PathBuf::from("<png>"), message: e.to_string() })?;
     Ok(out)
 }
 
@@ -50,16 +43,10 @@ pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         for (path, bytes) in files {
             let temp = temp_path(path);
             temps.push(temp.clone());
-            write_new(&temp, bytes).map_err(|source| Error::Io {
-                path: path.clone(),
-                source,
-            })?;
+            write_new(&temp, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
         }
         for ((path, _), temp) in files.iter().zip(&temps) {
-            std::fs::rename(temp, path).map_err(|source| Error::Io {
-                path: path.clone(),
-                source,
-            })?;
+            std::fs::rename(temp, path).map_err(|source| Error::Io { path: path.clone(), source })?;
         }
         Ok(())
     })();
@@ -80,10 +67,7 @@ pub fn save_png(pixmap: &Pixmap, path: &Path) -> Result<()> {
 }
 
 fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
@@ -103,15 +87,10 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let good = dir.join("a.png");
         let bad = dir.join("no-such-folder").join("b.png");
-        let err =
-            write_atomically(&[(good.clone(), vec![1, 2, 3]), (bad.clone(), vec![4])]).unwrap_err();
+        let err = write_atomically(&[(good.clone(), vec![1, 2, 3]), (bad.clone(), vec![4])]).unwrap_err();
         assert!(err.to_string().contains("no-such-folder"), "{err}");
         assert!(!good.exists(), "a partial set was written");
-        assert_eq!(
-            std::fs::read_dir(&dir).unwrap().count(),
-            0,
-            "temporaries left behind"
-        );
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "temporaries left behind");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -239,7 +239,7 @@ mod tests {
     #[test]
     fn missing_glyph_falls_back_then_notdef() {
         // U+226A is not in DejaVu Serif but is in DejaVu Sans.
-        assert_eq!(glyph(Face::SerifItalic, '≪').face, Face::SansRegular);
+        assert_eq!(glyph(Face::SerifRegular, '≪').face, Face::SansRegular);
         let g = glyph(Face::SerifItalic, '\u{E000}');
         assert_eq!(g, GlyphRef { face: Face::SerifItalic, id: GlyphId(0) });
         assert!(!has_glyph('\u{E000}'));

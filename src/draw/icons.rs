@@ -8,11 +8,21 @@ use tiny_skia::{Color, Path, PathBuilder, Point, Transform};
 use super::canvas::Canvas;
 use super::shapes::{Stroke, push_arc};
 
-const OUTLINE: Color = Color::from_rgba8(60, 60, 60, 255);
-const GLASS: Color = Color::from_rgba8(255, 224, 102, 255);
-const RAYS: Color = Color::from_rgba8(235, 160, 0, 255);
-const SOCKET: Color = Color::from_rgba8(150, 150, 150, 255);
-const IRIS: Color = Color::from_rgba8(70, 125, 185, 255);
+fn outline() -> Color {
+    Color::from_rgba8(60, 60, 60, 255)
+}
+fn glass() -> Color {
+    Color::from_rgba8(255, 224, 102, 255)
+}
+fn rays() -> Color {
+    Color::from_rgba8(235, 160, 0, 255)
+}
+fn socket() -> Color {
+    Color::from_rgba8(150, 150, 150, 255)
+}
+fn iris() -> Color {
+    Color::from_rgba8(70, 125, 185, 255)
+}
 
 /// Glass radius of the lamp, in units of the icon size.
 const GLASS_R: f32 = 0.26;
@@ -40,7 +50,7 @@ impl Canvas {
             pb.move_to(c * (r + 0.07), s * (r + 0.07));
             pb.line_to(c * (r + 0.17), s * (r + 0.17));
             if let Some(p) = mapped(pb, ts) {
-                self.stroke_path(&p, &line(0.035, RAYS));
+                self.stroke_path(&p, &line(0.035, rays()));
             }
         }
         // Glass: a circle running into a tapering neck.
@@ -53,7 +63,7 @@ impl Canvas {
         pb.quad_to(-neck, 0.28, -ex, ey);
         pb.close();
         if let Some(p) = mapped(pb, ts) {
-            self.fill_and_stroke(&p, Some(GLASS), Some(&line(0.03, OUTLINE)));
+            self.fill_and_stroke(&p, Some(glass()), Some(&line(0.03, outline())));
         }
         // Filament.
         let mut pb = PathBuilder::new();
@@ -62,7 +72,7 @@ impl Canvas {
         pb.quad_to(0.0, -0.02, 0.045, 0.08);
         pb.line_to(0.045, neck_y - 0.02);
         if let Some(p) = mapped(pb, ts) {
-            self.stroke_path(&p, &line(0.02, OUTLINE));
+            self.stroke_path(&p, &line(0.02, outline()));
         }
         // Screw socket and contact.
         let mut pb = PathBuilder::new();
@@ -72,7 +82,7 @@ impl Canvas {
         pb.line_to(-neck, neck_y + 0.13);
         pb.close();
         if let Some(p) = mapped(pb, ts) {
-            self.fill_and_stroke(&p, Some(SOCKET), Some(&line(0.03, OUTLINE)));
+            self.fill_and_stroke(&p, Some(socket()), Some(&line(0.03, outline())));
         }
         let mut pb = PathBuilder::new();
         for k in 1..3 {
@@ -81,28 +91,26 @@ impl Canvas {
             pb.line_to(neck, y);
         }
         if let Some(p) = mapped(pb, ts) {
-            self.stroke_path(&p, &line(0.02, OUTLINE));
+            self.stroke_path(&p, &line(0.02, outline()));
         }
         let mut pb = PathBuilder::new();
         pb.move_to(-0.05, neck_y + 0.13);
         pb.quad_to(0.0, neck_y + 0.22, 0.05, neck_y + 0.13);
         pb.close();
         if let Some(p) = mapped(pb, ts) {
-            self.fill_path(&p, OUTLINE);
+            self.fill_path(&p, outline());
         }
     }
 
     /// Draws an eye `size` wide centred at `center`, looking towards the math-sense
-    /// angle `look` (radians, counter-clockwise from +x, y up): an almond whose long
-    /// axis lies along the gaze, with the iris and pupil moved towards the front corner.
+    /// angle `look` (radians, counter-clockwise from +x, y up): a level almond whose
+    /// iris and pupil are turned towards the gaze, the way a face glances sideways.
     /// Nothing is drawn unless all inputs are finite and `size > 0`.
     pub fn eye(&mut self, center: Point, size: f32, look: f32) {
         if !(center.is_finite() && size.is_finite() && size > 0.0 && look.is_finite()) {
             return;
         }
-        let ts = Transform::from_translate(center.x, center.y)
-            .pre_rotate(-look.to_degrees())
-            .pre_scale(size, size);
+        let ts = Transform::from_row(size, 0.0, 0.0, size, center.x, center.y);
         let mut pb = PathBuilder::new();
         pb.move_to(-0.5, 0.0);
         pb.cubic_to(-0.25, -0.34, 0.25, -0.34, 0.5, 0.0);
@@ -111,18 +119,19 @@ impl Canvas {
         let Some(almond) = mapped(pb, ts) else { return };
         self.fill_path(&almond, Color::WHITE);
         self.with_clip_path(&almond, |c| {
-            let at = |x: f32| {
-                let mut p = Point::from_xy(x, 0.0);
+            // Unit gaze direction on screen; the iris moves less vertically, as the
+            // almond is flatter than it is wide.
+            let (gx, gy) = (look.cos(), -look.sin());
+            let at = |x: f32, y: f32| {
+                let mut p = Point::from_xy(x, y);
                 ts.map_point(&mut p);
                 p
             };
-            c.circle(at(0.14), 0.2 * size, Some(IRIS), None);
-            c.circle(at(0.17), 0.09 * size, Some(Color::BLACK), None);
-            let mut glint = Point::from_xy(0.2, -0.06);
-            ts.map_point(&mut glint);
-            c.circle(glint, 0.035 * size, Some(Color::WHITE), None);
+            c.circle(at(0.15 * gx, 0.06 * gy), 0.2 * size, Some(iris()), None);
+            c.circle(at(0.19 * gx, 0.08 * gy), 0.09 * size, Some(Color::BLACK), None);
+            c.circle(at(0.15 * gx + 0.06, 0.06 * gy - 0.07), 0.035 * size, Some(Color::WHITE), None);
         });
-        self.stroke_path(&almond, &Stroke::new((0.045 * size).max(0.75), OUTLINE));
+        self.stroke_path(&almond, &Stroke::new((0.045 * size).max(0.75), outline()));
     }
 }
 

@@ -10,7 +10,10 @@
 //! * `_x` / `_{…}` make a subscript, `^x` / `^{…}` a superscript of the atom before
 //!   (a letter, a digit, a function name or a `{…}` group); both on one base stack.
 //!   Groups nest (`e^{x_1}`); nesting deeper than [`MAX_DEPTH`] is kept as literal text.
-//! * `\{ \} \_ \^ \\` are literal characters.
+//! * `\{ \} \_ \^ \\ \$` are literal characters, `\,` a thin space; `\alpha` … `\Omega`,
+//!   `\cdot \times \pm \le \ge \ne \approx \infty \to \ll \gg` name their symbols;
+//!   `\text{…}` and `\mathrm{…}` set letters upright (`f_{\text{att}}`). An unknown
+//!   command is printed as written.
 //!
 //! Bad markup never fails: an unclosed `{` runs to the end of the span, a stray `}` and a
 //! trailing `_` or `^` are printed as they are.
@@ -149,16 +152,7 @@ fn parse_math(chars: &[char], pos: &mut usize, depth: usize, in_group: bool) -> 
                 Some(arg) => attach(&mut atoms, c == '^', arg),
                 None => atoms.push(upright(c)),
             },
-            '\\' => {
-                let next = chars.get(*pos).copied();
-                match next {
-                    Some(n @ ('$' | '{' | '}' | '_' | '^' | '\\')) => {
-                        *pos += 1;
-                        atoms.push(upright(n));
-                    }
-                    _ => atoms.push(upright('\\')),
-                }
-            }
+            '\\' => atoms.push(Atom::Group(command(chars, pos))),
             c if c.is_ascii_alphabetic() => {
                 let start = *pos - 1;
                 while *pos < chars.len() && chars[*pos].is_ascii_alphabetic() {
@@ -185,16 +179,59 @@ fn parse_argument(chars: &[char], pos: &mut usize, depth: usize) -> Option<Vec<N
     *pos += 1;
     match c {
         '{' if depth < MAX_DEPTH => Some(flatten(parse_math(chars, pos, depth + 1, true))),
-        '\\' => match chars.get(*pos) {
-            Some(&n) => {
-                *pos += 1;
-                Some(vec![Node::run(&n.to_string(), Role::MathUpright)])
-            }
-            None => Some(vec![Node::run("\\", Role::MathUpright)]),
-        },
+        '\\' => Some(command(chars, pos)),
         c if c.is_ascii_alphabetic() => Some(vec![Node::run(&c.to_string(), Role::MathItalic)]),
         c => Some(vec![math_char(c)]),
     }
+}
+
+/// What follows a backslash (already consumed) in math: an escaped character, a Greek
+/// letter or symbol name, or `\text{…}` / `\mathrm{…}` (upright letters); anything
+/// else is kept literally.
+fn command(chars: &[char], pos: &mut usize) -> Vec<Node> {
+    let Some(&next) = chars.get(*pos) else { return vec![Node::run("\\", Role::MathUpright)] };
+    if !next.is_ascii_alphabetic() {
+        *pos += 1;
+        return vec![match next {
+            ',' => Node::run("\u{2009}", Role::MathUpright),
+            c @ ('$' | '{' | '}' | '_' | '^' | '\\' | ' ') => Node::run(&c.to_string(), Role::MathUpright),
+            c => Node::run(&format!("\\{c}"), Role::MathUpright),
+        }];
+    }
+    let start = *pos;
+    while *pos < chars.len() && chars[*pos].is_ascii_alphabetic() {
+        *pos += 1;
+    }
+    let name: String = chars[start..*pos].iter().collect();
+    if matches!(name.as_str(), "text" | "mathrm") && chars.get(*pos) == Some(&'{') {
+        let close = chars[*pos..].iter().position(|&c| c == '}').map_or(chars.len(), |i| *pos + i);
+        let text: String = chars[*pos + 1..close].iter().collect();
+        *pos = (close + 1).min(chars.len());
+        return vec![Node::Run { text, role: Role::MathUpright }];
+    }
+    match symbol(&name) {
+        Some(c) => vec![math_char(c)],
+        None => vec![Node::run(&format!("\\{name}"), Role::MathUpright)],
+    }
+}
+
+/// The character a TeX command name stands for.
+fn symbol(name: &str) -> Option<char> {
+    const GREEK: [(&str, char); 35] = [
+        ("alpha", 'α'), ("beta", 'β'), ("gamma", 'γ'), ("delta", 'δ'), ("epsilon", 'ε'),
+        ("varepsilon", 'ε'), ("zeta", 'ζ'), ("eta", 'η'), ("theta", 'θ'), ("vartheta", 'ϑ'),
+        ("iota", 'ι'), ("kappa", 'κ'), ("lambda", 'λ'), ("mu", 'μ'), ("nu", 'ν'), ("xi", 'ξ'),
+        ("pi", 'π'), ("rho", 'ρ'), ("sigma", 'σ'), ("tau", 'τ'), ("upsilon", 'υ'), ("phi", 'φ'),
+        ("varphi", 'φ'), ("chi", 'χ'), ("psi", 'ψ'), ("omega", 'ω'), ("Gamma", 'Γ'),
+        ("Delta", 'Δ'), ("Theta", 'Θ'), ("Lambda", 'Λ'), ("Pi", 'Π'), ("Sigma", 'Σ'),
+        ("Phi", 'Φ'), ("Psi", 'Ψ'), ("Omega", 'Ω'),
+    ];
+    const SYMBOLS: [(&str, char); 16] = [
+        ("cdot", '·'), ("times", '×'), ("pm", '±'), ("le", '≤'), ("leq", '≤'), ("ge", '≥'),
+        ("geq", '≥'), ("ne", '≠'), ("neq", '≠'), ("approx", '≈'), ("infty", '∞'), ("to", '→'),
+        ("ll", '≪'), ("gg", '≫'), ("circ", '°'), ("sum", 'Σ'),
+    ];
+    GREEK.iter().chain(SYMBOLS.iter()).find(|(n, _)| *n == name).map(|(_, c)| *c)
 }
 
 /// A single non-ASCII-letter math character as a node.
@@ -335,6 +372,22 @@ mod tests {
         assert_eq!(parse("$-x$"), vec![run("\u{2212}", Up), run("x", It)]);
         assert_eq!(parse(r"cost \$5"), vec![run("cost $5", Text)]);
         assert_eq!(parse(r"$\{a\}$"), vec![run("{", Up), run("a", It), run("}", Up)]);
+    }
+
+    #[test]
+    fn commands() {
+        assert_eq!(
+            parse(r"$f_{\text{att}} \cdot \alpha$"),
+            vec![
+                scripts(vec![run("f", It)], vec![run("att", Up)], vec![]),
+                run(" · ", Up),
+                run("α", It),
+            ]
+        );
+        assert_eq!(parse(r"$cos^\alpha$"), vec![scripts(vec![run("cos", Up)], vec![], vec![run("α", It)])]);
+        assert_eq!(parse(r"$\foo x$"), vec![run("\\foo ", Up), run("x", It)]);
+        assert_eq!(parse(r"$\text{ab$"), vec![run("ab", Up)]);
+        assert_eq!(parse(r"$x\$"), vec![run("x", It), run("\\", Up)]);
     }
 
     #[test]

@@ -15,7 +15,7 @@ use super::canvas::Canvas;
 use super::geom::{Rect, dir};
 use super::sample::{clip, sample};
 use super::shapes::{Stroke, push_arc};
-use super::text::{Anchor, TextStyle, measure};
+use super::text::{Anchor, TextStyle, measure, place_outside};
 use super::ticks::{format_tick, nice_ticks};
 
 /// Strokes and text of a polar plot's furniture.
@@ -171,11 +171,10 @@ impl PolarPlot {
                 canvas.line(c, tip, &s.grid);
             }
             if k % 2 == 0 {
-                let u = dir(theta as f32);
-                let m = measure(&self.label(theta), &s.tick_text);
-                let reach = u.x.abs() * m.width / 2.0 + u.y.abs() * m.height() / 2.0;
-                let d = self.radius + s.pad + reach;
-                canvas.text(Point::from_xy(c.x + u.x * d, c.y + u.y * d), &self.label(theta), &s.tick_text, Anchor::CENTER);
+                let label = self.label(theta);
+                let m = measure(&label, &s.tick_text);
+                let at = place_outside(c, dir(theta as f32), self.radius + s.pad, &m);
+                canvas.text(at, &label, &s.tick_text, Anchor::CENTER);
             }
         }
         let mut pb = PathBuilder::new();
@@ -195,10 +194,9 @@ impl PolarPlot {
         for &r in rings.major.iter().filter(|&&r| r > 0.0) {
             let text = format_tick(r, rings.step);
             let m = measure(&text, &s.tick_text);
-            let reach = out.x.abs() * m.width / 2.0 + out.y.abs() * m.height() / 2.0;
             let d = (r / self.r_max) as f32 * self.radius;
-            let at = Point::from_xy(c.x + along.x * d + out.x * (s.pad + reach), c.y + along.y * d + out.y * (s.pad + reach));
-            canvas.text(at, &text, &s.tick_text, Anchor::CENTER);
+            let on_edge = Point::from_xy(c.x + along.x * d, c.y + along.y * d);
+            canvas.text(place_outside(on_edge, out, s.pad, &m), &text, &s.tick_text, Anchor::CENTER);
         }
     }
 

@@ -149,16 +149,17 @@ mod tests {
         let line = sample(&|u| (u * 100.0, 50.0), VIS, 0.1);
         assert_eq!(line.len(), 1);
         assert_eq!(line[0].len(), STEPS + 1);
-        // A narrow peak (cos^100) needs more points than a line.
-        let peak = sample(&|u| (u * 100.0, 100.0 - 100.0 * (u * 1.5).cos().powf(100.0)), VIS, 0.1);
+        // A narrow peak needs more points than a line.
+        let f = |u: f64| (u * 100.0, 100.0 - 100.0 * (-((u - 0.5) * 50.0).powi(2)).exp());
+        let peak = sample(&f, VIS, 0.1);
         assert!(peak[0].len() > STEPS + 20, "{}", peak[0].len());
         // Every chord is within tolerance of the true curve at its midpoint.
         for w in peak[0].windows(2) {
             let (a, b) = (w[0], w[1]);
-            let um = (a.0 + b.0) / 200.0;
-            let m = (um * 100.0, 100.0 - 100.0 * (um * 1.5).cos().powf(100.0));
-            let mid = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
-            assert!((m.1 - mid.1).abs() < 1.0, "chord off by {}", (m.1 - mid.1).abs());
+            let m = f((a.0 + b.0) / 200.0);
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let dev = ((m.0 - a.0) * dy - (m.1 - a.1) * dx).abs() / dx.hypot(dy);
+            assert!(dev < 0.2, "chord off by {dev}");
         }
     }
 

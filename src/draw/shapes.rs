@@ -16,7 +16,7 @@ use tiny_skia::{Color, LineCap, LineJoin, Path, PathBuilder, Point, StrokeDash, 
 
 use super::canvas::{Canvas, Drawn};
 use super::geom::{Rect, dir};
-use super::text::{Anchor, TextStyle, measure};
+use super::text::{Anchor, TextStyle, measure, place_outside};
 
 /// A dash pattern: `on` units drawn, `off` units skipped, repeating.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -212,11 +212,8 @@ impl Canvas {
         self.arc(center, radius, a0, a1, &style.stroke);
         let mid = (a0 + a1) / 2.0;
         let m = measure(label, &style.text);
-        let u = dir(mid);
-        // Distance from the box centre to its edge along u (the box's support function).
-        let reach = u.x.abs() * m.width / 2.0 + u.y.abs() * m.height() / 2.0;
-        let d = radius + style.stroke.width / 2.0 + style.gap + reach;
-        let at = Point::from_xy(center.x + u.x * d, center.y + u.y * d);
+        let d = radius + style.stroke.width / 2.0 + style.gap;
+        let at = place_outside(center, dir(mid), d, &m);
         self.text(at, label, &style.text, Anchor::CENTER)
     }
 

@@ -5,7 +5,8 @@
 //! horizontally and, vertically, the capital height above and the font's descender
 //! below the baseline, widened to the ink of every glyph (accents, sub- and
 //! superscripts). Using the nominal heights rather than pure ink keeps labels of one
-//! row on one baseline whatever letters they contain.
+//! row on one baseline whatever letters they contain; [`VAlign::Middle`] centres on the
+//! capitals (top of box to baseline), which is where the eye puts a label's centre.
 //!
 //! Sub- and superscripts are set at 0.7 of their parent size (never below half the
 //! style size), superscripts 0.42 em up (more over a base that is itself taller than a
@@ -109,7 +110,9 @@ pub enum VAlign {
     Baseline,
     /// The point is at the top of the layout box.
     Top,
-    /// The point is at the vertical centre of the layout box.
+    /// The point is halfway between the top of the box and the baseline: the optical
+    /// centre of a label (descenders hang below it), the same for every label of one
+    /// style without accents or superscripts, so a row of centred titles shares a baseline.
     Middle,
     /// The point is at the bottom of the layout box.
     Bottom,
@@ -135,11 +138,11 @@ impl Anchor {
     pub const TOP_CENTER: Anchor = Anchor::new(HAlign::Center, VAlign::Top);
     /// Top-right corner.
     pub const TOP_RIGHT: Anchor = Anchor::new(HAlign::Right, VAlign::Top);
-    /// Middle of the left edge.
+    /// Left edge, vertical [`VAlign::Middle`].
     pub const MIDDLE_LEFT: Anchor = Anchor::new(HAlign::Left, VAlign::Middle);
-    /// Centre of the box.
+    /// Horizontal centre, vertical [`VAlign::Middle`].
     pub const CENTER: Anchor = Anchor::new(HAlign::Center, VAlign::Middle);
-    /// Middle of the right edge.
+    /// Right edge, vertical [`VAlign::Middle`].
     pub const MIDDLE_RIGHT: Anchor = Anchor::new(HAlign::Right, VAlign::Middle);
     /// Bottom-left corner.
     pub const BOTTOM_LEFT: Anchor = Anchor::new(HAlign::Left, VAlign::Bottom);
@@ -164,7 +167,7 @@ impl Anchor {
         let dy = match self.v {
             VAlign::Baseline => 0.0,
             VAlign::Top => m.ascent,
-            VAlign::Middle => (m.ascent - m.descent) / 2.0,
+            VAlign::Middle => m.ascent / 2.0,
             VAlign::Bottom => -m.descent,
         };
         (dx, dy)
@@ -176,6 +179,16 @@ pub(crate) fn anchored_box(pos: Point, m: &TextMetrics, anchor: Anchor) -> Rect 
     let (dx, dy) = anchor.origin_offset(m);
     let (x, y) = (pos.x + dx, pos.y + dy);
     Rect::from_ltrb(x, y - m.ascent, x + m.width, y + m.descent)
+}
+
+/// The `Anchor::CENTER` point for a label of metrics `m` whose box lies just outside
+/// distance `d` from `c` in unit direction `u` (its nearest side touches that distance).
+pub(crate) fn place_outside(c: Point, u: Point, d: f32, m: &TextMetrics) -> Point {
+    // Distance from the box centre to its edge along u (the box's support function).
+    let reach = u.x.abs() * m.width / 2.0 + u.y.abs() * m.height() / 2.0;
+    let box_center = Point::from_xy(c.x + u.x * (d + reach), c.y + u.y * (d + reach));
+    // The CENTER anchor sits above the box centre by half the descent.
+    Point::from_xy(box_center.x, box_center.y - m.descent / 2.0)
 }
 
 /// Measures label markup set in `style` (see the module docs for what the box spans).
@@ -221,7 +234,7 @@ fn layout(markup: &str, style: &TextStyle) -> Layout {
     let mut ctx = Ctx { glyphs: Vec::new(), weight: style.weight, min_size: size * 0.5 };
     let end = ctx.nodes(&parse(markup), 0.0, 0.0, size);
     let root = font(face_for(Role::Text, style.weight));
-    let mut m = TextMetrics { width: end, ascent: root.cap_height * size, descent: 0.0 };
+    let mut m = TextMetrics { width: end, ascent: root.cap_height * size, descent: root.descent * size };
     if let Some([_, top, right, bottom]) = ink(&ctx.glyphs) {
         m.width = m.width.max(right);
         m.ascent = m.ascent.max(-top);
@@ -401,7 +414,10 @@ mod tests {
         let mut c = Canvas::new(200.0, 100.0, 1.0, Color::WHITE).unwrap();
         let m = measure("Hello", &S);
         let r = c.text(Point::from_xy(100.0, 50.0), "Hello", &S, Anchor::CENTER);
-        assert!((r.center().x - 100.0).abs() < 1e-3 && (r.center().y - 50.0).abs() < 1e-3);
+        assert!((r.center().x - 100.0).abs() < 1e-3 && (r.top + m.ascent / 2.0 - 50.0).abs() < 1e-3);
+        // Centred labels with and without descenders share a baseline.
+        let (a, p) = (measure("ambient", &S), measure("specular", &S));
+        assert_eq!(a.ascent, p.ascent);
         assert!((r.width() - m.width).abs() < 1e-3 && (r.height() - m.height()).abs() < 1e-3);
         let r = c.text(Point::from_xy(10.0, 10.0), "Hello", &S, Anchor::TOP_LEFT);
         assert!((r.left - 10.0).abs() < 1e-3 && (r.top - 10.0).abs() < 1e-3);

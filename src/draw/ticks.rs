@@ -38,7 +38,7 @@ fn ordered(a: f64, b: f64) -> Option<(f64, f64)> {
 }
 
 /// Picks, among candidate steps `m·10^k`, the one whose tick count is closest to
-/// `target` (ties go to the larger step, i.e. fewer ticks).
+/// `target` (ties go to the smaller step, i.e. more ticks).
 fn best(lo: f64, hi: f64, target: usize, cands: &[(f64, i32)]) -> (Vec<f64>, f64) {
     let target = target.clamp(1, 100) as f64;
     let mut pick: Option<(f64, Vec<f64>, f64)> = None;
@@ -48,7 +48,7 @@ fn best(lo: f64, hi: f64, target: usize, cands: &[(f64, i32)]) -> (Vec<f64>, f64
             continue;
         }
         let cost = (t.len() as f64 - target).abs();
-        if pick.as_ref().is_none_or(|(c, _, _)| cost <= *c) {
+        if pick.as_ref().is_none_or(|(c, _, _)| cost < *c) {
             pick = Some((cost, t, m * 10f64.powi(k)));
         }
     }
@@ -86,6 +86,7 @@ pub fn degree_ticks(min_rad: f64, max_rad: f64, target: usize) -> Ticks {
     let Some((lo, hi)) = ordered(min_rad.to_degrees(), max_rad.to_degrees()) else {
         return Ticks::default();
     };
+    // Ascending, so that ties go to the smaller step.
     let cands = [1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0, 180.0].map(|m| (m, 0));
     let (deg, step) = best(lo, hi, target, &cands);
     Ticks { major: deg.into_iter().map(f64::to_radians).collect(), minor: Vec::new(), step }
@@ -175,7 +176,7 @@ mod tests {
     fn one_two_five_steps() {
         assert_eq!(nice_ticks(0.0, 90.0, 6).major, vec![0.0, 20.0, 40.0, 60.0, 80.0]);
         assert_eq!(nice_ticks(0.0, 1.0, 5).major, vec![0.0, 0.2, 0.4, 0.6, 0.8, 1.0]);
-        assert_eq!(nice_ticks(-1.0, 1.0, 4).major, vec![-1.0, -0.5, 0.0, 0.5, 1.0]);
+        assert_eq!(nice_ticks(-1.0, 1.0, 5).major, vec![-1.0, -0.5, 0.0, 0.5, 1.0]);
         assert_eq!(nice_ticks(0.0, 3.0, 7).major, vec![0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
         let t = nice_ticks(0.0, 0.3, 3);
         assert!(close(&t.major, &[0.0, 0.1, 0.2, 0.3]), "{t:?}");

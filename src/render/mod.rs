@@ -63,10 +63,7 @@ pub fn render(scene: &Scene) -> Result<Pixmap> {
 /// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
 pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
     let images = render_linear(scene, layers)?;
-    Ok(images
-        .iter()
-        .map(|img| encode(img, scene.image.encoding))
-        .collect())
+    Ok(images.iter().map(|img| encode(img, scene.image.encoding)).collect())
 }
 
 /// Renders layers to linear images (supersamples averaged, nothing clamped).
@@ -75,26 +72,15 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
 /// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
     let s = scene.image;
-    check_budget(
-        "render",
-        u64::from(s.width),
-        u64::from(s.height),
-        u64::from(s.samples),
-    )?;
+    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
     let prepared = Prepared::new(scene);
-    let rows: Vec<Vec<Rgb>> = (0..s.height)
-        .into_par_iter()
-        .map(|j| prepared.row(j, layers))
-        .collect();
+    let rows: Vec<Vec<Rgb>> = (0..s.height).into_par_iter().map(|j| prepared.row(j, layers)).collect();
     let w = s.width as usize;
     Ok((0..layers.len())
         .map(|l| LinearImage {
             width: s.width,
             height: s.height,
-            pixels: rows
-                .iter()
-                .flat_map(|row| row[l * w..(l + 1) * w].iter().copied())
-                .collect(),
+            pixels: rows.iter().flat_map(|row| row[l * w..(l + 1) * w].iter().copied()).collect(),
         })
         .collect())
 }
@@ -127,16 +113,8 @@ struct Prepared<'a> {
 
 impl<'a> Prepared<'a> {
     fn new(scene: &'a Scene) -> Prepared<'a> {
-        let lighting = Lighting {
-            I_a: scene.ambient,
-            lights: &scene.lights,
-            model: scene.model,
-        };
-        let mut p = Prepared {
-            scene,
-            lighting,
-            precomputed: Vec::new(),
-        };
+        let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+        let mut p = Prepared { scene, lighting, precomputed: Vec::new() };
         p.precomputed = scene.objects.iter().map(|o| p.precompute(o)).collect();
         p
     }
@@ -145,26 +123,13 @@ impl<'a> Prepared<'a> {
         let Surface::Polygonal(poly) = &object.surface else {
             return Precomputed::None;
         };
-        let shade_at = |p, n| {
-            shade(
-                p,
-                n,
-                self.scene.camera.view_vector(p),
-                &object.material,
-                &self.lighting,
-            )
-        };
+        let shade_at = |p, n| shade(p, n, self.scene.camera.view_vector(p), &object.material, &self.lighting);
         match object.shading {
-            Shading::Flat => Precomputed::PerFace(
-                poly.faces
-                    .iter()
-                    .map(|f| shade_at(f.centroid, f.normal))
-                    .collect(),
-            ),
+            Shading::Flat => {
+                Precomputed::PerFace(poly.faces.iter().map(|f| shade_at(f.centroid, f.normal)).collect())
+            }
             Shading::Gouraud => Precomputed::PerVertex(
-                (0..poly.vertices.len())
-                    .map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i)))
-                    .collect(),
+                (0..poly.vertices.len()).map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i))).collect(),
             ),
             Shading::Phong => Precomputed::None,
         }
@@ -183,9 +148,7 @@ impl<'a> Prepared<'a> {
                     let (u, v) = sample_uv(i, j, k, l, s.samples, s.width, s.height);
                     let sample = self.trace(&self.scene.camera.ray(u, v, aspect));
                     for (n, layer) in layers.iter().enumerate() {
-                        let c = sample
-                            .as_ref()
-                            .map_or(self.scene.background, |t| layer.of(t));
+                        let c = sample.as_ref().map_or(self.scene.background, |t| layer.of(t));
                         out[n * w + i as usize] += c * inv;
                     }
                 }
@@ -213,10 +176,9 @@ impl<'a> Prepared<'a> {
         let patch = hit.patch.as_ref();
         match (&object.surface, &self.precomputed[index], patch) {
             (Surface::Polygonal(_), Precomputed::PerFace(faces), Some(p)) => faces[p.face],
-            (Surface::Polygonal(_), Precomputed::PerVertex(vertices), Some(p)) => (0..3)
-                .fold(Terms::default(), |acc, k| {
-                    acc.add(&vertices[p.vertices[k]].scale(p.bary[k]))
-                }),
+            (Surface::Polygonal(_), Precomputed::PerVertex(vertices), Some(p)) => {
+                (0..3).fold(Terms::default(), |acc, k| acc.add(&vertices[p.vertices[k]].scale(p.bary[k])))
+            }
             (Surface::Polygonal(poly), _, Some(p)) => {
                 let N = interpolated_normal(poly, p);
                 self.shade_point(object, hit, N)
@@ -234,9 +196,7 @@ impl<'a> Prepared<'a> {
 
 /// Phong shading's normal: the vertex normals interpolated and renormalised.
 fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
-    let n: glam::DVec3 = (0..3)
-        .map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k]))
-        .sum();
+    let n: glam::DVec3 = (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum();
     n.try_normalize().unwrap_or(poly.faces[p.face].normal)
 }
 

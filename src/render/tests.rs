@@ -11,30 +11,16 @@ use crate::testutil::assert_close;
 use glam::DVec3;
 
 fn sphere_object(center: DVec3, radius: f64, material: Material) -> Object {
-    Object {
-        surface: Surface::Sphere(Sphere { center, radius }),
-        material,
-        shading: Shading::Phong,
-    }
+    Object { surface: Surface::Sphere(Sphere { center, radius }), material, shading: Shading::Phong }
 }
 
 fn head_on_light() -> Light {
-    Light {
-        intensity: Rgb::ONE,
-        emitter: Emitter::Directional {
-            direction: -DVec3::Z,
-        },
-    }
+    Light { intensity: Rgb::ONE, emitter: Emitter::Directional { direction: -DVec3::Z } }
 }
 
 fn scene_with(objects: Vec<Object>, lights: Vec<Light>, size: u32) -> Scene {
     Scene {
-        image: ImageSettings {
-            width: size,
-            height: size,
-            samples: 1,
-            encoding: Encoding::Srgb,
-        },
+        image: ImageSettings { width: size, height: size, samples: 1, encoding: Encoding::Srgb },
         objects,
         lights,
         ..Scene::default()
@@ -56,21 +42,13 @@ fn centre_pixel_is_the_formula_value() {
         alpha: 10.0,
         ..Material::default()
     };
-    let mut scene = scene_with(
-        vec![sphere_object(DVec3::ZERO, 1.0, m)],
-        vec![head_on_light()],
-        101,
-    );
+    let mut scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![head_on_light()], 101);
     scene.ambient = Rgb::splat(0.5);
     let img = render(&scene).unwrap();
     let want = Rgb::splat(0.1) + m.k_d + m.k_s;
     let c = px(&img, 50, 50);
     for ch in 0..3 {
-        assert_eq!(
-            c[ch],
-            encode_channel(want[ch], Encoding::Srgb),
-            "channel {ch}"
-        );
+        assert_eq!(c[ch], encode_channel(want[ch], Encoding::Srgb), "channel {ch}");
     }
     // A corner pixel misses the sphere: background.
     assert_eq!(px(&img, 0, 0), [0, 0, 0]);
@@ -78,21 +56,12 @@ fn centre_pixel_is_the_formula_value() {
 
 #[test]
 fn off_centre_pixel_matches_the_model() {
-    let m = Material {
-        k_d: Rgb::splat(0.7),
-        k_s: Rgb::splat(0.3),
-        alpha: 20.0,
-        ..Material::default()
-    };
+    let m = Material { k_d: Rgb::splat(0.7), k_s: Rgb::splat(0.3), alpha: 20.0, ..Material::default() };
     let light = Light {
         intensity: Rgb::splat(1.5),
         emitter: Emitter::Point {
             position: DVec3::new(2.0, 3.0, 4.0),
-            attenuation: Attenuation {
-                a0: 1.0,
-                a1: 0.1,
-                a2: 0.01,
-            },
+            attenuation: Attenuation { a0: 1.0, a1: 0.1, a2: 0.01 },
         },
     };
     let scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64);
@@ -101,11 +70,7 @@ fn off_centre_pixel_matches_the_model() {
     let (u, v) = sample_uv(40, 20, 0, 0, 1, 64, 64);
     let (x, y) = (u * 2.5, v * 2.5);
     let p = DVec3::new(x, y, (1.0 - x * x - y * y).sqrt());
-    let lighting = Lighting {
-        I_a: Rgb::ZERO,
-        lights: &scene.lights,
-        model: SpecularModel::BlinnPhong,
-    };
+    let lighting = Lighting { I_a: Rgb::ZERO, lights: &scene.lights, model: SpecularModel::BlinnPhong };
     let want = shade(p, p, DVec3::Z, &m, &lighting).total();
     let got = linear.pixels[20 * 64 + 40];
     assert!((got - want).abs().max_element() < 1e-12, "{got} vs {want}");
@@ -115,11 +80,7 @@ fn off_centre_pixel_matches_the_model() {
 fn supersamples_are_averaged_in_linear() {
     // A 1×1 image whose 2×2 samples: half the view is an emissive sphere edge... use a
     // sphere covering exactly the left half-plane's samples: centre far left, huge radius.
-    let m = Material {
-        k_e: Rgb::ONE,
-        k_d: Rgb::ZERO,
-        ..Material::default()
-    };
+    let m = Material { k_e: Rgb::ONE, k_d: Rgb::ZERO, ..Material::default() };
     let big = sphere_object(DVec3::new(-1e3, 0.0, 0.0), 1e3, m);
     let mut scene = scene_with(vec![big], vec![], 1);
     scene.image.samples = 2;
@@ -140,9 +101,7 @@ fn layers_sum_to_the_total() {
     };
     let light = Light {
         intensity: Rgb::ONE,
-        emitter: Emitter::Directional {
-            direction: DVec3::new(-1.0, -1.0, -1.0).normalize(),
-        },
+        emitter: Emitter::Directional { direction: DVec3::new(-1.0, -1.0, -1.0).normalize() },
     };
     let mut scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 48);
     scene.ambient = Rgb::splat(0.2);
@@ -164,23 +123,11 @@ fn layers_sum_to_the_total() {
 
 #[test]
 fn identical_bytes_whatever_the_thread_count() {
-    let m = Material {
-        k_d: Rgb::splat(0.7),
-        k_s: Rgb::splat(0.5),
-        alpha: 40.0,
-        ..Material::default()
-    };
-    let mut scene = scene_with(
-        vec![sphere_object(DVec3::ZERO, 1.0, m)],
-        vec![head_on_light()],
-        96,
-    );
+    let m = Material { k_d: Rgb::splat(0.7), k_s: Rgb::splat(0.5), alpha: 40.0, ..Material::default() };
+    let mut scene = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![head_on_light()], 96);
     scene.image.samples = 2;
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| render(&scene).unwrap()).data().to_vec()
     };
     let one = run(1);
@@ -189,44 +136,20 @@ fn identical_bytes_whatever_the_thread_count() {
 }
 
 fn polygonal(shading: Shading, segments: usize, rings: usize) -> Scene {
-    let poly = PolySphere::new(
-        Sphere {
-            center: DVec3::ZERO,
-            radius: 1.0,
-        },
-        segments,
-        rings,
-    );
-    let m = Material {
-        k_d: Rgb::splat(0.8),
-        k_s: Rgb::splat(0.4),
-        alpha: 20.0,
-        ..Material::default()
-    };
+    let poly = PolySphere::new(Sphere { center: DVec3::ZERO, radius: 1.0 }, segments, rings);
+    let m = Material { k_d: Rgb::splat(0.8), k_s: Rgb::splat(0.4), alpha: 20.0, ..Material::default() };
     let light = Light {
         intensity: Rgb::ONE,
-        emitter: Emitter::Directional {
-            direction: DVec3::new(-0.5, -0.6, -1.0).normalize(),
-        },
+        emitter: Emitter::Directional { direction: DVec3::new(-0.5, -0.6, -1.0).normalize() },
     };
-    scene_with(
-        vec![Object {
-            surface: Surface::Polygonal(poly),
-            material: m,
-            shading,
-        }],
-        vec![light],
-        80,
-    )
+    scene_with(vec![Object { surface: Surface::Polygonal(poly), material: m, shading }], vec![light], 80)
 }
 
 #[test]
 fn flat_shading_is_one_colour_per_polygon() {
     let scene = polygonal(Shading::Flat, 10, 6);
     let prepared = Prepared::new(&scene);
-    let Precomputed::PerFace(faces) = &prepared.precomputed[0] else {
-        panic!("flat precomputes per face")
-    };
+    let Precomputed::PerFace(faces) = &prepared.precomputed[0] else { panic!("flat precomputes per face") };
     let aspect = 1.0;
     for j in 0..80 {
         for i in 0..80 {
@@ -246,20 +169,10 @@ fn gouraud_and_phong_agree_at_vertices_and_differ_inside() {
     let g = polygonal(Shading::Gouraud, 12, 8);
     let p = polygonal(Shading::Phong, 12, 8);
     let (pg, pp) = (Prepared::new(&g), Prepared::new(&p));
-    let Surface::Polygonal(poly) = &g.objects[0].surface else {
-        unreachable!()
-    };
+    let Surface::Polygonal(poly) = &g.objects[0].surface else { unreachable!() };
     // A ray straight at a front vertex.
-    let v = poly
-        .vertices
-        .iter()
-        .copied()
-        .find(|v| v.z > 0.5 && v.y.abs() > 0.1)
-        .unwrap();
-    let ray = Ray {
-        origin: v + DVec3::Z * 5.0,
-        dir: -DVec3::Z,
-    };
+    let v = poly.vertices.iter().copied().find(|v| v.z > 0.5 && v.y.abs() > 0.1).unwrap();
+    let ray = Ray { origin: v + DVec3::Z * 5.0, dir: -DVec3::Z };
     let (tg, tp) = (pg.trace(&ray).unwrap(), pp.trace(&ray).unwrap());
     assert!((tg.total() - tp.total()).abs().max_element() < 1e-9);
     // The images as a whole differ (Gouraud smears the highlight).
@@ -268,17 +181,10 @@ fn gouraud_and_phong_agree_at_vertices_and_differ_inside() {
 
 #[test]
 fn unit_sphere_from_a_million_units_shades_like_from_ten() {
-    let m = Material {
-        k_d: Rgb::splat(0.6),
-        k_s: Rgb::splat(0.4),
-        alpha: 30.0,
-        ..Material::default()
-    };
+    let m = Material { k_d: Rgb::splat(0.6), k_s: Rgb::splat(0.4), alpha: 30.0, ..Material::default() };
     let light = Light {
         intensity: Rgb::ONE,
-        emitter: Emitter::Directional {
-            direction: DVec3::new(-1.0, -1.0, -2.0).normalize(),
-        },
+        emitter: Emitter::Directional { direction: DVec3::new(-1.0, -1.0, -2.0).normalize() },
     };
     let near = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64);
     let mut far = near.clone();
@@ -294,43 +200,23 @@ fn unit_sphere_from_a_million_units_shades_like_from_ten() {
 
 #[test]
 fn spheres_of_radius_1e_minus_6_and_1e6_look_alike() {
-    let m = Material {
-        k_d: Rgb::splat(0.6),
-        k_s: Rgb::splat(0.4),
-        alpha: 30.0,
-        ..Material::default()
-    };
+    let m = Material { k_d: Rgb::splat(0.6), k_s: Rgb::splat(0.4), alpha: 30.0, ..Material::default() };
     let light = Light {
         intensity: Rgb::ONE,
-        emitter: Emitter::Directional {
-            direction: DVec3::new(-1.0, -1.0, -2.0).normalize(),
-        },
+        emitter: Emitter::Directional { direction: DVec3::new(-1.0, -1.0, -2.0).normalize() },
     };
-    let reference = render(&scene_with(
-        vec![sphere_object(DVec3::ZERO, 1.0, m)],
-        vec![light],
-        64,
-    ))
-    .unwrap();
+    let reference = render(&scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64)).unwrap();
     for r in [1e-6, 1e6] {
         let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![light], 64);
         s.camera = Camera::look_at(
             DVec3::new(0.0, 0.0, 10.0 * r),
             DVec3::ZERO,
             DVec3::Y,
-            Projection::Orthographic {
-                view_height: 2.5 * r,
-            },
+            Projection::Orthographic { view_height: 2.5 * r },
         )
         .unwrap();
         let img = render(&s).unwrap();
-        let max_diff = img
-            .data()
-            .iter()
-            .zip(reference.data())
-            .map(|(a, b)| a.abs_diff(*b))
-            .max()
-            .unwrap();
+        let max_diff = img.data().iter().zip(reference.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
         assert!(max_diff <= 1, "radius {r}: {max_diff} levels");
     }
 }
@@ -339,17 +225,8 @@ fn spheres_of_radius_1e_minus_6_and_1e6_look_alike() {
 fn hostile_values_give_no_nan_born_pixels() {
     // Shininess 0 and 1e6, a light on the surface, one inside, a spot near 180°, a
     // thousand bright lights: every pixel finite, clamped, never wrapped to dark.
-    let shiny = Material {
-        k_d: Rgb::splat(0.5),
-        k_s: Rgb::ONE,
-        alpha: 1e6,
-        ..Material::default()
-    };
-    let matte = Material {
-        k_s: Rgb::ONE,
-        alpha: 0.0,
-        ..Material::default()
-    };
+    let shiny = Material { k_d: Rgb::splat(0.5), k_s: Rgb::ONE, alpha: 1e6, ..Material::default() };
+    let matte = Material { k_s: Rgb::ONE, alpha: 0.0, ..Material::default() };
     let mut lights = vec![
         Light {
             intensity: Rgb::ONE,
@@ -381,41 +258,18 @@ fn hostile_values_give_no_nan_born_pixels() {
     ];
     let scene = scene_with(objects, lights, 40);
     let linear = render_linear(&scene, &[Layer::Total]).unwrap().remove(0);
-    assert!(
-        linear
-            .pixels
-            .iter()
-            .all(|p| p.is_finite() && p.min_element() >= 0.0)
-    );
+    assert!(linear.pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0));
     let img = render(&scene).unwrap();
-    let (cx, cy) = (
-        scene
-            .camera
-            .project(DVec3::new(0.6, 0.0, 0.5), 40.0, 40.0)
-            .unwrap()
-            .x as u32,
-        20,
-    );
+    let (cx, cy) = (scene.camera.project(DVec3::new(0.6, 0.0, 0.5), 40.0, 40.0).unwrap().x as u32, 20);
     assert_eq!(px(&img, cx, cy), [255, 255, 255]);
 }
 
 #[test]
 fn nearest_object_wins() {
-    let red = Material {
-        k_e: Rgb::new(1.0, 0.0, 0.0),
-        k_d: Rgb::ZERO,
-        ..Material::default()
-    };
-    let blue = Material {
-        k_e: Rgb::new(0.0, 0.0, 1.0),
-        k_d: Rgb::ZERO,
-        ..Material::default()
-    };
+    let red = Material { k_e: Rgb::new(1.0, 0.0, 0.0), k_d: Rgb::ZERO, ..Material::default() };
+    let blue = Material { k_e: Rgb::new(0.0, 0.0, 1.0), k_d: Rgb::ZERO, ..Material::default() };
     let scene = scene_with(
-        vec![
-            sphere_object(DVec3::ZERO, 1.0, red),
-            sphere_object(DVec3::new(0.0, 0.0, 2.0), 0.5, blue),
-        ],
+        vec![sphere_object(DVec3::ZERO, 1.0, red), sphere_object(DVec3::new(0.0, 0.0, 2.0), 0.5, blue)],
         vec![],
         21,
     );

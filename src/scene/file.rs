@@ -30,19 +30,13 @@ pub struct LoadOptions {
 
 /// Reads a scene file (at most [`limits::MAX_SCENE_BYTES`]) and validates it.
 pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<Scene> {
-    let io = |source| Error::Io {
-        path: path.to_owned(),
-        source,
-    };
+    let io = |source| Error::Io { path: path.to_owned(), source };
     let size = std::fs::metadata(path).map_err(io)?.len();
     if size > limits::MAX_SCENE_BYTES {
         return Err(Error::Invalid {
             file: path.display().to_string(),
             key: "(file)".into(),
-            message: format!(
-                "{size} bytes is over the limit of {} bytes",
-                limits::MAX_SCENE_BYTES
-            ),
+            message: format!("{size} bytes is over the limit of {} bytes", limits::MAX_SCENE_BYTES),
         });
     }
     let bytes = std::fs::read(path).map_err(io)?;
@@ -54,17 +48,8 @@ pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<Scene> {
         key: String::new(),
         message: format!("not UTF-8: {e}"),
     })?;
-    let base_dir = path.parent().map(|p| {
-        if p.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            p
-        }
-    });
-    let options = LoadOptions {
-        base_dir: base_dir.map(Path::to_owned),
-        allow_outside_paths,
-    };
+    let base_dir = path.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
+    let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), allow_outside_paths };
     parse(&text, &name, &options)
 }
 
@@ -72,29 +57,15 @@ pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<Scene> {
 pub(super) fn parse(text: &str, name: &str, options: &LoadOptions) -> Result<Scene> {
     let syntax = |e: toml::de::Error, key: String| {
         let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
-        Error::Syntax {
-            file: name.into(),
-            line,
-            column,
-            key,
-            message: e.message().trim().to_owned(),
-        }
+        Error::Syntax { file: name.into(), line, column, key, message: e.message().trim().to_owned() }
     };
     let de = toml::Deserializer::parse(text).map_err(|e| syntax(e, String::new()))?;
     let file: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
         let key = e.path().to_string();
-        let key = if key == "." || key.is_empty() {
-            String::new()
-        } else {
-            format!("{key}: ")
-        };
+        let key = if key == "." || key.is_empty() { String::new() } else { format!("{key}: ") };
         syntax(e.into_inner(), key)
     })?;
-    Validator {
-        file: name,
-        options,
-    }
-    .scene(file)
+    Validator { file: name, options }.scene(file)
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.
@@ -301,9 +272,7 @@ impl<'de> Visitor<'de> for ColourVisitor {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Colour, A::Error> {
         let mut c = [0.0; 3];
         for (i, slot) in c.iter_mut().enumerate() {
-            *slot = seq
-                .next_element()?
-                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
         }
         if seq.next_element::<de::IgnoredAny>()?.is_some() {
             return Err(de::Error::invalid_length(4, &self));
@@ -324,32 +293,21 @@ type Key<'k> = &'k str;
 
 impl Validator<'_> {
     fn invalid(&self, key: Key, message: impl Into<String>) -> Error {
-        Error::Invalid {
-            file: self.file.into(),
-            key: key.into(),
-            message: message.into(),
-        }
+        Error::Invalid { file: self.file.into(), key: key.into(), message: message.into() }
     }
 
     fn scene(&self, f: SceneFile) -> Result<Scene> {
         if f.light.len() > limits::MAX_LIGHTS {
             return Err(self.invalid(
                 "light",
-                format!(
-                    "{} lights is over the limit of {}",
-                    f.light.len(),
-                    limits::MAX_LIGHTS
-                ),
+                format!("{} lights is over the limit of {}", f.light.len(), limits::MAX_LIGHTS),
             ));
         }
         let objects = f.sphere.len() + f.heightfield.len();
         if objects > limits::MAX_OBJECTS {
             return Err(self.invalid(
                 "sphere",
-                format!(
-                    "{objects} objects is over the limit of {}",
-                    limits::MAX_OBJECTS
-                ),
+                format!("{objects} objects is over the limit of {}", limits::MAX_OBJECTS),
             ));
         }
         let image = self.image(f.image)?;
@@ -373,9 +331,7 @@ impl Validator<'_> {
             scene.objects.push(self.sphere(&format!("sphere[{i}]"), s)?);
         }
         for (i, h) in f.heightfield.into_iter().enumerate() {
-            scene
-                .objects
-                .push(self.heightfield(&format!("heightfield[{i}]"), h)?);
+            scene.objects.push(self.heightfield(&format!("heightfield[{i}]"), h)?);
         }
         for (i, l) in f.light.into_iter().enumerate() {
             scene.lights.push(self.light(&format!("light[{i}]"), l)?);
@@ -390,13 +346,12 @@ impl Validator<'_> {
         let height = self.side("image.height", f.height.unwrap_or(d.height))?;
         let samples = f.samples.unwrap_or(d.samples);
         if samples == 0 || samples > limits::MAX_SAMPLES {
-            return Err(self.invalid(
-                "image.samples",
-                format!("{samples} is not in 1..={}", limits::MAX_SAMPLES),
-            ));
+            return Err(
+                self.invalid("image.samples", format!("{samples} is not in 1..={}", limits::MAX_SAMPLES))
+            );
         }
         check_budget(
-            "image",
+            &format!("{}: image", self.file),
             u64::from(width),
             u64::from(height),
             u64::from(samples),
@@ -405,12 +360,7 @@ impl Validator<'_> {
             EncodingName::Srgb => Encoding::Srgb,
             EncodingName::Linear => Encoding::Linear,
         };
-        Ok(ImageSettings {
-            width,
-            height,
-            samples,
-            encoding,
-        })
+        Ok(ImageSettings { width, height, samples, encoding })
     }
 
     fn side(&self, key: Key, v: u32) -> Result<u32> {
@@ -429,8 +379,7 @@ impl Validator<'_> {
                     f.fov_deg.is_some(),
                     "an orthographic camera (it uses view_height)",
                 )?;
-                let view_height =
-                    self.positive("camera.view_height", f.view_height.unwrap_or(2.5))?;
+                let view_height = self.positive("camera.view_height", f.view_height.unwrap_or(2.5))?;
                 Projection::Orthographic { view_height }
             }
             ProjectionName::Perspective => {
@@ -443,26 +392,17 @@ impl Validator<'_> {
                 if !(fov > 0.0 && fov < 180.0) {
                     return Err(self.invalid("camera.fov_deg", format!("{fov} is not in (0, 180)")));
                 }
-                Projection::Perspective {
-                    fov_y: fov.to_radians(),
-                }
+                Projection::Perspective { fov_y: fov.to_radians() }
             }
         };
         let eye = self.point("camera.eye", f.eye.unwrap_or([0.0, 0.0, 10.0]))?;
         let target = self.point("camera.target", f.target.unwrap_or([0.0; 3]))?;
         let up = self.direction("camera.up", f.up.unwrap_or([0.0, 1.0, 0.0]))?;
         if (target - eye).length() == 0.0 {
-            return Err(self.invalid(
-                "camera.target",
-                "equals camera.eye: the camera looks nowhere",
-            ));
+            return Err(self.invalid("camera.target", "equals camera.eye: the camera looks nowhere"));
         }
-        Camera::look_at(eye, target, up, projection).ok_or_else(|| {
-            self.invalid(
-                "camera.up",
-                "is parallel to the viewing direction (target − eye)",
-            )
-        })
+        Camera::look_at(eye, target, up, projection)
+            .ok_or_else(|| self.invalid("camera.up", "is parallel to the viewing direction (target − eye)"))
     }
 
     fn sphere(&self, key: Key, f: SphereFile) -> Result<Object> {
@@ -479,29 +419,18 @@ impl Validator<'_> {
             }
             Some(t) => {
                 let tkey = format!("{key}.tessellation");
-                let segments = self.count(
-                    &format!("{tkey}.segments"),
-                    t.segments,
-                    3,
-                    limits::MAX_SEGMENTS,
-                )?;
+                let segments =
+                    self.count(&format!("{tkey}.segments"), t.segments, 3, limits::MAX_SEGMENTS)?;
                 let rings = self.count(&format!("{tkey}.rings"), t.rings, 2, limits::MAX_RINGS)?;
                 let shading = match f.shading.unwrap_or(ShadingName::Phong) {
                     ShadingName::Flat => Shading::Flat,
                     ShadingName::Gouraud => Shading::Gouraud,
                     ShadingName::Phong => Shading::Phong,
                 };
-                (
-                    Surface::Polygonal(PolySphere::new(sphere, segments as usize, rings as usize)),
-                    shading,
-                )
+                (Surface::Polygonal(PolySphere::new(sphere, segments as usize, rings as usize)), shading)
             }
         };
-        Ok(Object {
-            surface,
-            material,
-            shading,
-        })
+        Ok(Object { surface, material, shading })
     }
 
     fn count(&self, key: Key, v: u32, lo: u32, hi: u32) -> Result<u32> {
@@ -530,10 +459,7 @@ impl Validator<'_> {
     fn heightfield(&self, key: Key, f: HeightfieldFile) -> Result<Object> {
         let sub = |name: &str| format!("{key}.{name}");
         let (min, max) = match &f.domain {
-            Some(d) => (
-                self.point2(&sub("domain.min"), d.min)?,
-                self.point2(&sub("domain.max"), d.max)?,
-            ),
+            Some(d) => (self.point2(&sub("domain.min"), d.min)?, self.point2(&sub("domain.max"), d.max)?),
             None => (DVec2::splat(-2.0), DVec2::splat(2.0)),
         };
         if !(min.x < max.x && min.y < max.y) {
@@ -541,11 +467,7 @@ impl Validator<'_> {
         }
         let base = self.number(&sub("base"), f.base.unwrap_or(0.0))?;
         let uses = |name: &str, present: bool, used_by: KindName| {
-            self.unused(
-                &sub(name),
-                present && f.kind != used_by,
-                &format!("kind = \"{}\"", kind_str(f.kind)),
-            )
+            self.unused(&sub(name), present && f.kind != used_by, &format!("kind = \"{}\"", kind_str(f.kind)))
         };
         uses("bumps", f.bumps.is_some(), KindName::Bumps)?;
         uses("waves", f.waves.is_some(), KindName::Waves)?;
@@ -572,11 +494,7 @@ impl Validator<'_> {
     }
 
     fn bumps(&self, key: Key, f: Option<Vec<BumpFile>>) -> Result<Vec<Bump>> {
-        let list = self.terms_list(
-            key,
-            f,
-            "bumps = [{ center = [0, 0], height = 0.5, width = 0.3 }]",
-        )?;
+        let list = self.terms_list(key, f, "bumps = [{ center = [0, 0], height = 0.5, width = 0.3 }]")?;
         list.into_iter()
             .enumerate()
             .map(|(i, b)| {
@@ -606,9 +524,7 @@ impl Validator<'_> {
                     amplitude: self.number(&format!("{k}.amplitude"), w.amplitude)?,
                     wavelength: self.positive(&format!("{k}.wavelength"), w.wavelength)?,
                     direction,
-                    phase: self
-                        .number(&format!("{k}.phase_deg"), w.phase_deg.unwrap_or(0.0))?
-                        .to_radians(),
+                    phase: self.number(&format!("{k}.phase_deg"), w.phase_deg.unwrap_or(0.0))?.to_radians(),
                 })
             })
             .collect()
@@ -617,30 +533,19 @@ impl Validator<'_> {
     fn terms_list<T>(&self, key: Key, f: Option<Vec<T>>, example: &str) -> Result<Vec<T>> {
         let list = f.ok_or_else(|| self.invalid(key, format!("is missing; e.g. {example}")))?;
         if list.is_empty() || list.len() > limits::MAX_TERMS {
-            return Err(self.invalid(
-                key,
-                format!("has {} entries, not 1..={}", list.len(), limits::MAX_TERMS),
-            ));
+            return Err(
+                self.invalid(key, format!("has {} entries, not 1..={}", list.len(), limits::MAX_TERMS))
+            );
         }
         Ok(list)
     }
 
     fn heightmap(&self, key: Key, path: &str, scale: f64) -> Result<HeightMap> {
-        let base = self
-            .options
-            .base_dir
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("."));
+        let base = self.options.base_dir.clone().unwrap_or_else(|| PathBuf::from("."));
         let full = base.join(path);
-        let io = |source| Error::Io {
-            path: full.clone(),
-            source,
-        };
+        let io = |source| Error::Io { path: full.clone(), source };
         if !self.options.allow_outside_paths {
-            let root = base.canonicalize().map_err(|source| Error::Io {
-                path: base.clone(),
-                source,
-            })?;
+            let root = base.canonicalize().map_err(|source| Error::Io { path: base.clone(), source })?;
             let resolved = full.canonicalize().map_err(io)?;
             if !resolved.starts_with(&root) {
                 return Err(self.invalid(key, format!(
@@ -650,14 +555,8 @@ impl Validator<'_> {
                 )));
             }
         }
-        let bad = |message: String| Error::Image {
-            path: full.clone(),
-            message,
-        };
-        let reader = image::ImageReader::open(&full)
-            .map_err(io)?
-            .with_guessed_format()
-            .map_err(io)?;
+        let bad = |message: String| Error::Image { path: full.clone(), message };
+        let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
         let (w, h) = reader.into_dimensions().map_err(|e| bad(e.to_string()))?;
         if u64::from(w) * u64::from(h) > limits::MAX_HEIGHTMAP_PIXELS || w < 2 || h < 2 {
             return Err(self.invalid(
@@ -668,21 +567,10 @@ impl Validator<'_> {
                 ),
             ));
         }
-        let reader = image::ImageReader::open(&full)
-            .map_err(io)?
-            .with_guessed_format()
-            .map_err(io)?;
-        let img = reader
-            .decode()
-            .map_err(|e| bad(e.to_string()))?
-            .into_luma16();
+        let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
+        let img = reader.decode().map_err(|e| bad(e.to_string()))?.into_luma16();
         let samples = img.pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect();
-        Ok(HeightMap {
-            width: w as usize,
-            height: h as usize,
-            samples,
-            scale,
-        })
+        Ok(HeightMap { width: w as usize, height: h as usize, samples, scale })
     }
 
     fn light(&self, key: Key, f: LightFile) -> Result<Light> {
@@ -695,26 +583,10 @@ impl Validator<'_> {
         };
         let is_local = f.kind != LightName::Directional;
         self.unused(&sub("position"), f.position.is_some() && !is_local, kind)?;
-        self.unused(
-            &sub("attenuation"),
-            f.attenuation.is_some() && !is_local,
-            kind,
-        )?;
-        self.unused(
-            &sub("direction"),
-            f.direction.is_some() && f.kind == LightName::Point,
-            kind,
-        )?;
-        self.unused(
-            &sub("focus"),
-            f.focus.is_some() && f.kind != LightName::Spot,
-            kind,
-        )?;
-        self.unused(
-            &sub("outer_angle_deg"),
-            f.outer_angle_deg.is_some() && f.kind != LightName::Spot,
-            kind,
-        )?;
+        self.unused(&sub("attenuation"), f.attenuation.is_some() && !is_local, kind)?;
+        self.unused(&sub("direction"), f.direction.is_some() && f.kind == LightName::Point, kind)?;
+        self.unused(&sub("focus"), f.focus.is_some() && f.kind != LightName::Spot, kind)?;
+        self.unused(&sub("outer_angle_deg"), f.outer_angle_deg.is_some() && f.kind != LightName::Spot, kind)?;
         let need = |name: &str, v: Option<[f64; 3]>| {
             v.ok_or_else(|| self.invalid(&sub(name), format!("is required for {kind}")))
         };
@@ -732,19 +604,14 @@ impl Validator<'_> {
                 if focus < 0.0 {
                     return Err(self.invalid(&sub("focus"), format!("{focus} is negative")));
                 }
-                let outer =
-                    self.number(&sub("outer_angle_deg"), f.outer_angle_deg.unwrap_or(45.0))?;
+                let outer = self.number(&sub("outer_angle_deg"), f.outer_angle_deg.unwrap_or(45.0))?;
                 if !(outer > 0.0 && outer < 180.0) {
-                    return Err(self.invalid(
-                        &sub("outer_angle_deg"),
-                        format!("{outer} is not in (0, 180)"),
-                    ));
+                    return Err(self.invalid(&sub("outer_angle_deg"), format!("{outer} is not in (0, 180)")));
                 }
                 Emitter::Spot {
                     position: self.point(&sub("position"), need("position", f.position)?)?,
                     attenuation: self.attenuation(&sub("attenuation"), f.attenuation)?,
-                    cone: SpotCone::new(axis, focus, outer.to_radians())
-                        .expect("axis checked non-zero"),
+                    cone: SpotCone::new(axis, focus, outer.to_radians()).expect("axis checked non-zero"),
                 }
             }
         };
@@ -810,10 +677,7 @@ impl Validator<'_> {
         for (i, x) in c.iter().enumerate() {
             let x = self.number(&format!("{key}[{i}]"), *x)?;
             if x < 0.0 {
-                return Err(self.invalid(
-                    key,
-                    format!("{x} is negative; colours and intensities are ≥ 0"),
-                ));
+                return Err(self.invalid(key, format!("{x} is negative; colours and intensities are ≥ 0")));
             }
         }
         Ok(Rgb::from_array(c))

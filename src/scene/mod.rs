@@ -53,12 +53,7 @@ pub struct ImageSettings {
 impl Default for ImageSettings {
     /// 512 × 512, 1 sample, sRGB.
     fn default() -> Self {
-        ImageSettings {
-            width: 512,
-            height: 512,
-            samples: 1,
-            encoding: Encoding::Srgb,
-        }
+        ImageSettings { width: 512, height: 512, samples: 1, encoding: Encoding::Srgb }
     }
 }
 

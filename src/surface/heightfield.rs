@@ -85,14 +85,7 @@ impl Heightfield {
     #[must_use]
     pub fn new(kind: HeightKind, base: f64, min: DVec2, max: DVec2) -> Heightfield {
         let (lo, hi, lipschitz) = bounds(&kind, max - min);
-        Heightfield {
-            kind,
-            base,
-            min,
-            max,
-            z_range: (base + lo, base + hi),
-            lipschitz,
-        }
+        Heightfield { kind, base, min, max, z_range: (base + lo, base + hi), lipschitz }
     }
 
     /// h(x, y).
@@ -143,10 +136,7 @@ impl Heightfield {
             HeightKind::Waves(waves) => waves.iter().fold((0.0, DVec2::ZERO), |(h, g), w| {
                 let k = TAU / w.wavelength;
                 let arg = k * w.direction.dot(p) + w.phase;
-                (
-                    h + w.amplitude * arg.sin(),
-                    g + w.amplitude * k * arg.cos() * w.direction,
-                )
+                (h + w.amplitude * arg.sin(), g + w.amplitude * k * arg.cos() * w.direction)
             }),
             HeightKind::Image(map) => map.sample(self.to_grid(p), self.max - self.min),
         }
@@ -158,29 +148,23 @@ impl Heightfield {
             return DVec2::ZERO;
         };
         let u = (p - self.min) / (self.max - self.min);
-        DVec2::new(
-            u.x * (map.width - 1) as f64,
-            (1.0 - u.y) * (map.height - 1) as f64,
-        )
+        DVec2::new(u.x * (map.width - 1) as f64, (1.0 - u.y) * (map.height - 1) as f64)
     }
 
     /// The first hit with t > 0 inside the domain.
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let (t0, t1) = self.clip(ray)?;
         let t = if matches!(self.kind, HeightKind::Plane) {
             let t = (self.base - ray.origin.z) / ray.dir.z;
-            (t >= t0 && t <= t1 && t > 0.0).then_some(t)?
+            let p = ray.at(t).truncate();
+            let inside = p.cmpge(self.min).all() && p.cmple(self.max).all();
+            (t > 0.0 && t.is_finite() && inside).then_some(t)?
         } else {
+            let (t0, t1) = self.clip(ray)?;
             self.march(ray, t0, t1)?
         };
         let point = ray.at(t);
-        Some(Hit {
-            t,
-            point,
-            normal: self.normal(point.truncate()),
-            patch: None,
-        })
+        Some(Hit { t, point, normal: self.normal(point.truncate()), patch: None })
     }
 
     /// The ray's parameter interval inside the bounding box, clipped to t ≥ 0.
@@ -244,11 +228,7 @@ fn bisect(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64, ga: f64) -> f64 {
         if gm == 0.0 {
             return m;
         }
-        if gm.signum() == ga.signum() {
-            a = m
-        } else {
-            b = m
-        }
+        if gm.signum() == ga.signum() { a = m } else { b = m }
     }
     b
 }
@@ -262,18 +242,12 @@ fn bounds(kind: &HeightKind, size: DVec2) -> (f64, f64, f64) {
             let lo = bumps.iter().map(|b| b.height.min(0.0)).sum();
             let hi = bumps.iter().map(|b| b.height.max(0.0)).sum();
             // max |∇(h·e^(−r²/2w²))| = |h|/w · e^(−1/2), at r = w.
-            let k = bumps
-                .iter()
-                .map(|b| b.height.abs() / b.width * (-0.5f64).exp())
-                .sum();
+            let k = bumps.iter().map(|b| b.height.abs() / b.width * (-0.5f64).exp()).sum();
             (lo, hi, k)
         }
         HeightKind::Waves(waves) => {
             let a: f64 = waves.iter().map(|w| w.amplitude.abs()).sum();
-            let k = waves
-                .iter()
-                .map(|w| w.amplitude.abs() * TAU / w.wavelength)
-                .sum();
+            let k = waves.iter().map(|w| w.amplitude.abs() * TAU / w.wavelength).sum();
             (-a, a, k)
         }
         HeightKind::Image(map) => {
@@ -307,15 +281,9 @@ impl HeightMap {
                 hy += wxi * dwyj * s;
             }
         }
-        let cell = DVec2::new(
-            size.x / (self.width - 1) as f64,
-            size.y / (self.height - 1) as f64,
-        );
+        let cell = DVec2::new(size.x / (self.width - 1) as f64, size.y / (self.height - 1) as f64);
         // Rows grow towards −y.
-        (
-            self.scale * h,
-            self.scale * DVec2::new(hx / cell.x, -hy / cell.y),
-        )
+        (self.scale * h, self.scale * DVec2::new(hx / cell.x, -hy / cell.y))
     }
 
     /// (min, max, K per grid cell) of scale × the interpolant. Catmull-Rom stays within
@@ -329,9 +297,7 @@ impl HeightMap {
                 let s = self.at(c, r);
                 lo = lo.min(s);
                 hi = hi.max(s);
-                step = step
-                    .max((self.at(c + 1, r) - s).abs())
-                    .max((self.at(c, r + 1) - s).abs());
+                step = step.max((self.at(c + 1, r) - s).abs()).max((self.at(c, r + 1) - s).abs());
             }
         }
         let pad = 0.5 * step;
@@ -356,4 +322,166 @@ fn catmull_rom(t: f64) -> ([f64; 4], [f64; 4]) {
         0.5 * (3.0 * t2 - 2.0 * t),
     ];
     (w, d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::{assert_close, assert_vec_close};
+
+    fn bumps() -> Heightfield {
+        let b = |x, y, height, width| Bump { center: DVec2::new(x, y), height, width };
+        let kind =
+            HeightKind::Bumps(vec![b(0.0, 0.0, 0.6, 0.5), b(1.0, -0.5, 0.3, 0.25), b(-1.2, 0.8, -0.2, 0.4)]);
+        Heightfield::new(kind, 0.1, DVec2::splat(-2.0), DVec2::splat(2.0))
+    }
+
+    fn waves() -> Heightfield {
+        let kind = HeightKind::Waves(vec![
+            Wave { amplitude: 0.1, wavelength: 0.7, direction: DVec2::X, phase: 0.3 },
+            Wave { amplitude: 0.05, wavelength: 0.31, direction: DVec2::new(0.6, 0.8), phase: 0.0 },
+        ]);
+        Heightfield::new(kind, 0.0, DVec2::splat(-2.0), DVec2::splat(2.0))
+    }
+
+    fn image() -> Heightfield {
+        let (w, h) = (9, 7);
+        let samples =
+            (0..w * h).map(|i| (((i % w) as f32 * 0.7).sin() * ((i / w) as f32 * 0.9).cos()).abs()).collect();
+        let kind = HeightKind::Image(HeightMap { width: w, height: h, samples, scale: 0.4 });
+        Heightfield::new(kind, 0.0, DVec2::new(-2.0, -1.5), DVec2::new(2.0, 1.5))
+    }
+
+    #[test]
+    fn bump_height_and_gradient_by_hand() {
+        let h = Heightfield::new(
+            HeightKind::Bumps(vec![Bump { center: DVec2::ZERO, height: 2.0, width: 1.0 }]),
+            0.5,
+            DVec2::splat(-3.0),
+            DVec2::splat(3.0),
+        );
+        assert_close(h.height(DVec2::ZERO), 2.5, 1e-15);
+        // At r = w: h = 2·e^(−1/2) = 1.2130613, ∂h/∂x = −x/w²·h = −1.2130613.
+        assert_close(h.height(DVec2::X), 0.5 + 2.0 * (-0.5f64).exp(), 1e-15);
+        assert_vec_close(
+            h.gradient(DVec2::X).extend(0.0),
+            DVec3::new(-2.0 * (-0.5f64).exp(), 0.0, 0.0),
+            1e-15,
+        );
+    }
+
+    #[test]
+    fn wave_height_by_hand() {
+        let h = Heightfield::new(
+            HeightKind::Waves(vec![Wave {
+                amplitude: 0.2,
+                wavelength: 4.0,
+                direction: DVec2::X,
+                phase: 0.0,
+            }]),
+            0.0,
+            DVec2::splat(-3.0),
+            DVec2::splat(3.0),
+        );
+        // x = 1 is a quarter wavelength: the crest, slope 0.
+        assert_close(h.height(DVec2::new(1.0, 0.7)), 0.2, 1e-15);
+        assert_close(h.gradient(DVec2::new(1.0, 0.0)).length(), 0.0, 1e-15);
+        // At x = 0 the slope is A·2π/λ = 0.1π.
+        assert_close(h.gradient(DVec2::ZERO).x, 0.1 * std::f64::consts::PI, 1e-15);
+    }
+
+    #[test]
+    fn analytic_gradient_matches_finite_differences() {
+        for hf in [bumps(), waves(), image()] {
+            for i in 0..200 {
+                let k = f64::from(i);
+                let p = DVec2::new((k * 0.37).sin() * 1.4, (k * 0.73).cos() * 1.1);
+                let fd = hf.normal_finite_difference(p, 1e-6);
+                assert_vec_close(hf.normal(p), fd, 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn catmull_rom_passes_through_the_samples() {
+        let hf = image();
+        let HeightKind::Image(map) = &hf.kind else { unreachable!() };
+        for (r, c) in [(0usize, 0usize), (3, 4), (6, 8), (2, 7)] {
+            let p = DVec2::new(-2.0 + 4.0 * c as f64 / 8.0, 1.5 - 3.0 * r as f64 / 6.0);
+            assert_close(hf.height(p), 0.4 * f64::from(map.samples[r * 9 + c]), 1e-7);
+        }
+    }
+
+    #[test]
+    fn bounds_contain_the_surface_and_lipschitz_bounds_the_slope() {
+        for hf in [bumps(), waves(), image()] {
+            let (lo, hi) = hf.z_range();
+            for i in 0..2000 {
+                let k = f64::from(i);
+                let p = DVec2::new((k * 0.123).sin() * 2.0, (k * 0.311).cos() * 1.5);
+                let z = hf.height(p);
+                assert!(z >= lo - 1e-12 && z <= hi + 1e-12, "{z} not in [{lo}, {hi}]");
+                assert!(hf.gradient(p).length() <= hf.lipschitz + 1e-12);
+            }
+        }
+    }
+
+    /// The first sign change of f found by tiny uniform steps.
+    fn brute_first_root(hf: &Heightfield, ray: &Ray) -> Option<f64> {
+        let (t0, t1) = hf.clip(ray)?;
+        let n = 200_000;
+        let mut prev = hf.f(ray, t0);
+        for i in 1..=n {
+            let t = t0 + (t1 - t0) * f64::from(i) / f64::from(n);
+            let f = hf.f(ray, t);
+            if f.signum() != prev.signum() {
+                return Some(t);
+            }
+            prev = f;
+        }
+        None
+    }
+
+    #[test]
+    fn marching_finds_the_first_hit_even_at_grazing_angles() {
+        for hf in [bumps(), waves(), image()] {
+            let mut hits = 0;
+            for i in 0..60 {
+                let k = f64::from(i);
+                // Elevation from 60° down to 1.5°: the low ones skim the crests.
+                let elevation = (60.0 - k).max(1.5).to_radians();
+                let azimuth = k * 0.7;
+                let dir = -DVec3::new(
+                    azimuth.cos() * elevation.cos(),
+                    azimuth.sin() * elevation.cos(),
+                    elevation.sin(),
+                );
+                let target = DVec3::new((k * 0.3).sin() * 0.8, (k * 0.5).cos() * 0.8, 0.0);
+                let ray = Ray { origin: target - 6.0 * dir, dir };
+                let got = hf.intersect(&ray).map(|h| h.t);
+                let want = brute_first_root(&hf, &ray);
+                match (got, want) {
+                    (Some(t), Some(w)) => {
+                        assert!((t - w).abs() < 1e-3, "ray {i}: {t} vs {w}");
+                        assert!(hf.f(&ray, t).abs() < 1e-9, "ray {i} not on the surface");
+                        hits += 1;
+                    }
+                    (None, None) => {}
+                    other => panic!("ray {i}: {other:?}"),
+                }
+            }
+            assert!(hits > 30, "{hits}");
+        }
+    }
+
+    #[test]
+    fn plane_is_hit_exactly_and_only_inside_the_domain() {
+        let hf = Heightfield::new(HeightKind::Plane, 0.25, DVec2::splat(-1.0), DVec2::splat(1.0));
+        let ray = Ray { origin: DVec3::new(0.5, 0.5, 2.0), dir: DVec3::new(0.0, -0.6, -0.8) };
+        let hit = hf.intersect(&ray).unwrap();
+        assert_close(hit.point.z, 0.25, 1e-15);
+        assert_vec_close(hit.normal, DVec3::Z, 0.0);
+        let outside = Ray { origin: DVec3::new(0.5, 1.5, 2.0), dir: -DVec3::Z };
+        assert!(hf.intersect(&outside).is_none());
+    }
 }

@@ -53,13 +53,7 @@ impl PolySphere {
     #[must_use]
     pub fn new(sphere: Sphere, segments: usize, rings: usize) -> PolySphere {
         let vertices = uv_vertices(&sphere, segments, rings);
-        let mut poly = PolySphere {
-            sphere,
-            segments,
-            rings,
-            vertices,
-            faces: Vec::new(),
-        };
+        let mut poly = PolySphere { sphere, segments, rings, vertices, faces: Vec::new() };
         poly.faces = (0..rings)
             .flat_map(|band| (0..segments).map(move |seg| (band, seg)))
             .map(|(band, seg)| poly.make_face(band, seg))
@@ -96,12 +90,7 @@ impl PolySphere {
             normal = -normal;
             ids.reverse();
         }
-        Face {
-            offset: normal.dot(pts[0]),
-            vertices: ids,
-            normal,
-            centroid,
-        }
+        Face { offset: normal.dot(pts[0]), vertices: ids, normal, centroid }
     }
 
     /// Unit normal of the smooth sphere at vertex `i` (what Gouraud and Phong interpolate).
@@ -136,12 +125,7 @@ impl PolySphere {
         }
         let face = &self.faces[f];
         let patch = self.patch(f, point);
-        Some(Hit {
-            t,
-            point,
-            normal: face.normal,
-            patch: Some(patch),
-        })
+        Some(Hit { t, point, normal: face.normal, patch: Some(patch) })
     }
 
     /// The (band, segment) cell containing the direction of `offset` from the centre.
@@ -200,11 +184,7 @@ impl PolySphere {
             [v[0], v[1], v[2]]
         } else {
             let (a, c) = (self.vertices[v[0]], self.vertices[v[2]]);
-            if (c - a).cross(p - a).dot(face.normal) >= 0.0 {
-                [v[0], v[2], v[3]]
-            } else {
-                [v[0], v[1], v[2]]
-            }
+            if (c - a).cross(p - a).dot(face.normal) >= 0.0 { [v[0], v[2], v[3]] } else { [v[0], v[1], v[2]] }
         };
         let [a, b, c] = tri.map(|i| self.vertices[i]);
         let n = face.normal;
@@ -212,11 +192,7 @@ impl PolySphere {
         let wa = (c - b).cross(p - b).dot(n) / area;
         let wb = (a - c).cross(p - c).dot(n) / area;
         let bary = [wa, wb, 1.0 - wa - wb];
-        Patch {
-            face: f,
-            vertices: tri,
-            bary,
-        }
+        Patch { face: f, vertices: tri, bary }
     }
 }
 
@@ -228,11 +204,7 @@ fn uv_vertices(sphere: &Sphere, segments: usize, rings: usize) -> Vec<DVec3> {
         let theta = PI * i as f64 / rings as f64;
         for j in 0..segments {
             let phi = 2.0 * PI * j as f64 / segments as f64;
-            let dir = DVec3::new(
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                theta.sin() * phi.sin(),
-            );
+            let dir = DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
             v.push(sphere.center + sphere.radius * dir);
         }
     }
@@ -253,14 +225,7 @@ mod tests {
     use crate::testutil::assert_close;
 
     fn unit(segments: usize, rings: usize) -> PolySphere {
-        PolySphere::new(
-            Sphere {
-                center: DVec3::new(0.5, -0.25, 0.0),
-                radius: 1.0,
-            },
-            segments,
-            rings,
-        )
+        PolySphere::new(Sphere { center: DVec3::new(0.5, -0.25, 0.0), radius: 1.0 }, segments, rings)
     }
 
     /// The exact entry over all faces (convex polyhedron as an intersection of half-spaces).
@@ -309,10 +274,9 @@ mod tests {
             let mut hits = 0;
             for i in 0..4000 {
                 let k = f64::from(i);
-                let dir =
-                    DVec3::new((k * 0.37).sin() * 0.3, (k * 0.11).cos() * 0.3, -1.0).normalize();
-                let origin = p.sphere.center
-                    + DVec3::new((k * 0.713).sin() * 1.05, (k * 1.37).cos() * 1.05, 6.0);
+                let dir = DVec3::new((k * 0.37).sin() * 0.3, (k * 0.11).cos() * 0.3, -1.0).normalize();
+                let origin =
+                    p.sphere.center + DVec3::new((k * 0.713).sin() * 1.05, (k * 1.37).cos() * 1.05, 6.0);
                 let ray = Ray { origin, dir };
                 let got = p.intersect(&ray).map(|h| (h.t, h.patch.unwrap().face));
                 let want = brute(&p, &ray);
@@ -334,18 +298,8 @@ mod tests {
     fn silhouette_is_the_polygon_not_the_circle() {
         // 8 segments: at the equator the silhouette seen from +z is at the vertices (x = ±1)
         // only where a vertex is; between vertices the polygon is inside the circle.
-        let p = PolySphere::new(
-            Sphere {
-                center: DVec3::ZERO,
-                radius: 1.0,
-            },
-            8,
-            8,
-        );
-        let ray_at = |x: f64, y: f64| Ray {
-            origin: DVec3::new(x, y, 5.0),
-            dir: -DVec3::Z,
-        };
+        let p = PolySphere::new(Sphere { center: DVec3::ZERO, radius: 1.0 }, 8, 8);
+        let ray_at = |x: f64, y: f64| Ray { origin: DVec3::new(x, y, 5.0), dir: -DVec3::Z };
         // Vertex at azimuth 0 is (1, 0, 0): a ray at x = 0.99 on the equator hits.
         assert!(p.intersect(&ray_at(0.99, 0.0)).is_some());
         // Near 22.5° up the silhouette is at the band's chord: cos(22.5°)·... < circle.
@@ -359,19 +313,13 @@ mod tests {
         let p = unit(24, 12);
         for i in 0..500 {
             let k = f64::from(i);
-            let origin =
-                p.sphere.center + DVec3::new((k * 0.3).sin() * 0.9, (k * 0.7).cos() * 0.9, 4.0);
-            let ray = Ray {
-                origin,
-                dir: -DVec3::Z,
-            };
+            let origin = p.sphere.center + DVec3::new((k * 0.3).sin() * 0.9, (k * 0.7).cos() * 0.9, 4.0);
+            let ray = Ray { origin, dir: -DVec3::Z };
             let Some(hit) = p.intersect(&ray) else {
                 continue;
             };
             let patch = hit.patch.unwrap();
-            let q: DVec3 = (0..3)
-                .map(|j| patch.bary[j] * p.vertices[patch.vertices[j]])
-                .sum();
+            let q: DVec3 = (0..3).map(|j| patch.bary[j] * p.vertices[patch.vertices[j]]).sum();
             assert!((q - hit.point).length() < 1e-12);
             assert!(patch.bary.iter().all(|&w| w > -1e-9), "{:?}", patch.bary);
         }

@@ -40,10 +40,7 @@ impl Sphere {
             return None;
         }
         let s = disc.sqrt();
-        Some(Crossing {
-            t: [-b - s, -b + s],
-            offset: [perp - s * ray.dir, perp + s * ray.dir],
-        })
+        Some(Crossing { t: [-b - s, -b + s], offset: [perp - s * ray.dir, perp + s * ray.dir] })
     }
 
     /// The first hit with t > 0 and the exact outward normal there.
@@ -59,12 +56,7 @@ impl Sphere {
         };
         let offset = c.offset[k];
         let normal = offset.try_normalize().unwrap_or(-ray.dir);
-        Some(Hit {
-            t: c.t[k],
-            point: self.center + offset,
-            normal,
-            patch: None,
-        })
+        Some(Hit { t: c.t[k], point: self.center + offset, normal, patch: None })
     }
 }
 
@@ -74,18 +66,12 @@ mod tests {
     use crate::testutil::{assert_close, assert_vec_close};
 
     fn down_z(x: f64, y: f64, z: f64) -> Ray {
-        Ray {
-            origin: DVec3::new(x, y, z),
-            dir: -DVec3::Z,
-        }
+        Ray { origin: DVec3::new(x, y, z), dir: -DVec3::Z }
     }
 
     #[test]
     fn head_on_hit_and_normal() {
-        let s = Sphere {
-            center: DVec3::ZERO,
-            radius: 1.0,
-        };
+        let s = Sphere { center: DVec3::ZERO, radius: 1.0 };
         let hit = s.intersect(&down_z(0.0, 0.0, 10.0)).unwrap();
         assert_close(hit.t, 9.0, 1e-15);
         assert_vec_close(hit.normal, DVec3::Z, 1e-15);
@@ -98,14 +84,8 @@ mod tests {
     #[test]
     fn unit_sphere_seen_from_a_million_units() {
         // The naive b² − c loses every digit here (both ≈ 1e12); the stable form keeps them.
-        let s = Sphere {
-            center: DVec3::new(3.0, -2.0, 0.0),
-            radius: 1.0,
-        };
-        let ray = Ray {
-            origin: DVec3::new(3.6, -2.0, 1e6),
-            dir: -DVec3::Z,
-        };
+        let s = Sphere { center: DVec3::new(3.0, -2.0, 0.0), radius: 1.0 };
+        let ray = Ray { origin: DVec3::new(3.6, -2.0, 1e6), dir: -DVec3::Z };
         let hit = s.intersect(&ray).unwrap();
         assert_vec_close(hit.normal, DVec3::new(0.6, 0.0, 0.8), 1e-12);
         assert_close(hit.t, 1e6 - 0.8, 1e-9);
@@ -114,10 +94,7 @@ mod tests {
     #[test]
     fn tiny_and_huge_spheres() {
         for r in [1e-6, 1e6] {
-            let s = Sphere {
-                center: DVec3::ZERO,
-                radius: r,
-            };
+            let s = Sphere { center: DVec3::ZERO, radius: r };
             let hit = s.intersect(&down_z(0.6 * r, 0.0, 10.0 * r)).unwrap();
             assert_vec_close(hit.normal, DVec3::new(0.6, 0.0, 0.8), 1e-12);
             assert_close(hit.point.z / r, 0.8, 1e-12);
@@ -126,10 +103,7 @@ mod tests {
 
     #[test]
     fn silhouette_with_tiny_discriminant_either_side() {
-        let s = Sphere {
-            center: DVec3::ZERO,
-            radius: 1.0,
-        };
+        let s = Sphere { center: DVec3::ZERO, radius: 1.0 };
         let inside = s.intersect(&down_z(1.0 - 1e-15, 0.0, 5.0)).unwrap();
         assert!(inside.normal.is_finite());
         assert_close(inside.normal.length(), 1.0, 1e-12);
@@ -141,10 +115,7 @@ mod tests {
 
     #[test]
     fn ray_from_inside_hits_the_far_side() {
-        let s = Sphere {
-            center: DVec3::ZERO,
-            radius: 1.0,
-        };
+        let s = Sphere { center: DVec3::ZERO, radius: 1.0 };
         let hit = s.intersect(&down_z(0.0, 0.0, 0.0)).unwrap();
         assert_close(hit.t, 1.0, 1e-15);
         assert!(s.intersect(&down_z(0.0, 0.0, -2.0)).is_none());

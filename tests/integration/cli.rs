@@ -1,0 +1,155 @@
+//! `phongfig render`: every shipped scene renders; bad input exits non-zero with a message
+//! naming the file and key, and leaves nothing on disk.
+
+use crate::support::{Scratch, phongfig, read_png, root, stderr};
+
+#[test]
+fn every_shipped_scene_renders() {
+    let out = Scratch::new("scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(root().join("scenes")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let png = out.path(&format!("{}.png", path.file_stem().unwrap().to_string_lossy()));
+        // Small and 1 sample: this checks the scenes, not the renderer's speed.
+        let o = phongfig(&[
+            "render",
+            path.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--samples",
+            "1",
+        ]);
+        assert!(o.status.success(), "{}: {}", path.display(), stderr(&o));
+        let img = read_png(&png);
+        assert_eq!(img.dimensions(), (64, 48));
+        let distinct: std::collections::BTreeSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+        assert!(distinct.len() > 5, "{}: an almost uniform image", path.display());
+        n += 1;
+    }
+    assert!(n >= 8, "only {n} scenes");
+}
+
+#[test]
+fn terms_writes_each_term_alone() {
+    let out = Scratch::new("terms");
+    let png = out.path("t.png");
+    let o = phongfig(&[
+        "render",
+        "scenes/terms.toml",
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "40",
+        "--height",
+        "40",
+        "--terms",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(out.files(), ["t.ambient.png", "t.diffuse.png", "t.emission.png", "t.png", "t.specular.png"]);
+}
+
+#[test]
+fn bad_scene_exits_non_zero_naming_file_line_and_key() {
+    let dir = Scratch::new("bad");
+    let scene = dir.write("bad.toml", "[[light]]\ntype = \"directional\"\ndirection = [0, 0, 0]\n");
+    let png = dir.path("out.png");
+    let o = phongfig(&["render", scene.to_str().unwrap(), "-o", png.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.starts_with("error: ") && err.contains("bad.toml") && err.contains("light[0].direction"),
+        "{err}"
+    );
+    assert!(!png.exists());
+    let scene = dir.write("typo.toml", "[image]\nwidth = 10\nheigth = 10\n");
+    let err = stderr(&phongfig(&["render", scene.to_str().unwrap(), "-o", png.to_str().unwrap()]));
+    assert!(err.contains("typo.toml:3:") && err.contains("heigth"), "{err}");
+    assert_eq!(dir.files(), ["bad.toml", "typo.toml"], "something was written");
+}
+
+#[test]
+fn missing_output_folder_and_missing_scene_fail_cleanly() {
+    let o = phongfig(&[
+        "render",
+        "scenes/sphere.toml",
+        "-o",
+        "target/no/such/folder/x.png",
+        "--width",
+        "8",
+        "--height",
+        "8",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no/such/folder"), "{}", stderr(&o));
+    let o = phongfig(&["render", "scenes/nope.toml", "-o", "target/x.png"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("nope.toml"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_failed_render_keeps_the_previous_image() {
+    let dir = Scratch::new("keep");
+    let png = dir.path("keep.png");
+    std::fs::write(&png, b"previous").unwrap();
+    let scene = dir.write("s.toml", "[[sphere]]\nradius = -1\n");
+    let o = phongfig(&["render", scene.to_str().unwrap(), "-o", png.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read(&png).unwrap(), b"previous");
+}
+
+#[test]
+fn overrides_are_checked() {
+    for args in [["--samples", "0"], ["--samples", "100"], ["--width", "0"], ["--width", "999999"]] {
+        let mut all = vec!["render", "scenes/sphere.toml", "-o", "target/never.png"];
+        all.extend(args);
+        let o = phongfig(&all);
+        assert!(!o.status.success(), "{args:?} accepted");
+    }
+    let o = phongfig(&[
+        "render",
+        "scenes/sphere.toml",
+        "-o",
+        "target/never.png",
+        "--width",
+        "16384",
+        "--height",
+        "16384",
+    ]);
+    assert!(!o.status.success() && stderr(&o).contains("budget"), "{}", stderr(&o));
+}
+
+#[test]
+fn same_input_same_bytes() {
+    let dir = Scratch::new("det");
+    let (a, b) = (dir.path("a.png"), dir.path("b.png"));
+    for p in [&a, &b] {
+        let o = phongfig(&[
+            "render",
+            "scenes/polygonal.toml",
+            "-o",
+            p.to_str().unwrap(),
+            "--width",
+            "120",
+            "--height",
+            "60",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+}
+
+#[test]
+fn help_explains() {
+    let o = phongfig(&["render", "--help"]);
+    let help = String::from_utf8_lossy(&o.stdout);
+    for w in ["--terms", "--samples", "--model", "OUT.png", "temporary"] {
+        assert!(help.contains(w), "render --help lacks {w}:\n{help}");
+    }
+}
