@@ -26,10 +26,12 @@
 //! - [`camera`]: orthographic and perspective views.
 //! - [`render`]: supersampled, parallel, per-pixel rendering to a pixmap.
 //! - [`scene`]: scene files (TOML), validated into domain types.
+//! - [`draw`]: text, shapes, plots and layout on tiny-skia.
 //! - [`output`]: PNG encoding and atomic writes.
 
 pub mod camera;
 pub mod color;
+pub mod draw;
 pub mod error;
 pub mod lighting;
 pub mod limits;

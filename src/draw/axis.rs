@@ -2,7 +2,9 @@
 //! here, never from figure code.
 
 use super::frame::Scale;
-use super::ticks::{Ticks, degree_ticks, format_degrees, format_log_tick, format_tick, log_ticks, nice_ticks};
+use super::ticks::{
+    Ticks, degree_ticks, format_degrees, format_log_tick, format_tick, log_ticks, nice_ticks,
+};
 
 /// What the values on an axis are.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -107,7 +109,8 @@ mod tests {
 
     #[test]
     fn linear_axis_labels_use_minus_sign() {
-        let labels: Vec<String> = Axis::linear(-1.0, 1.0, "").ticks(5).into_iter().filter_map(|t| t.label).collect();
+        let labels: Vec<String> =
+            Axis::linear(-1.0, 1.0, "").ticks(5).into_iter().filter_map(|t| t.label).collect();
         assert_eq!(labels, ["\u{2212}1", "\u{2212}0.5", "0", "0.5", "1"]);
     }
 }

@@ -11,8 +11,7 @@
 //! antialiased mask; while it is active, recorded bounds are intersected with it.
 
 use tiny_skia::{
-    Color, FillRule, FilterQuality, Mask, Paint, Path, PathBuilder, Pixmap, PixmapPaint, Point,
-    Transform,
+    Color, FillRule, FilterQuality, Mask, Paint, Path, PathBuilder, Pixmap, PixmapPaint, Point, Transform,
 };
 
 use super::geom::Rect;
@@ -266,14 +265,7 @@ impl Canvas {
             self.pixmap.draw_pixmap(xi, yi, image.as_ref(), &paint, Transform::identity(), mask);
         } else {
             let paint = PixmapPaint { quality: FilterQuality::Bicubic, ..PixmapPaint::default() };
-            let ts = Transform::from_row(
-                w / image.width() as f32,
-                0.0,
-                0.0,
-                h / image.height() as f32,
-                x,
-                y,
-            );
+            let ts = Transform::from_row(w / image.width() as f32, 0.0, 0.0, h / image.height() as f32, x, y);
             self.pixmap.draw_pixmap(0, 0, image.as_ref(), &paint, ts, mask);
         }
         self.record(Drawn::Image { bounds: rect });
@@ -375,6 +367,18 @@ mod tests {
         assert_eq!(px(24, 15).green(), 255, "right of the image is background");
         assert_eq!(px(3, 6).red(), 255, "left of the image is background");
         assert_eq!(c.drawn().len(), 1);
+    }
+
+    #[test]
+    fn image_of_another_size_is_resampled_into_the_rect() {
+        let mut img = Pixmap::new(10, 5).unwrap();
+        img.fill(Color::from_rgba8(10, 200, 30, 255));
+        let mut c = Canvas::new(40.0, 20.0, 1.0, Color::WHITE).unwrap();
+        c.draw_image(&img, Rect::from_xywh(5.5, 2.0, 20.0, 10.0));
+        let px = |x, y| c.pixmap().pixel(x, y).unwrap();
+        assert_eq!(px(15, 7).green(), 200);
+        assert_eq!(px(27, 7).red(), 255, "nothing right of the rect");
+        assert_eq!(px(15, 14).red(), 255, "nothing below the rect");
     }
 
     #[test]

@@ -16,7 +16,7 @@ use ttf_parser::{GlyphId, OutlineBuilder};
 
 /// One of the embedded DejaVu faces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Face {
+pub(crate) enum Face {
     /// DejaVu Sans: plain label text.
     SansRegular,
     /// DejaVu Sans Oblique.
@@ -77,10 +77,7 @@ impl Face {
 
     /// True for the italic and oblique faces.
     pub(crate) fn is_slanted(self) -> bool {
-        matches!(
-            self,
-            Face::SansOblique | Face::SansBoldOblique | Face::SerifItalic | Face::SerifBoldItalic
-        )
+        matches!(self, Face::SansOblique | Face::SansBoldOblique | Face::SerifItalic | Face::SerifBoldItalic)
     }
 }
 

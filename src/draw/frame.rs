@@ -36,7 +36,11 @@ impl Map {
     /// 0 at the range start, 1 at its end.
     fn unit(&self, v: f64) -> f64 {
         let t = if self.log { if v > 0.0 { v.log10() } else { f64::NAN } } else { v };
-        if self.b == self.a { if t == self.a { 0.5 } else { f64::NAN } } else { (t - self.a) / (self.b - self.a) }
+        if self.b == self.a {
+            if t == self.a { 0.5 } else { f64::NAN }
+        } else {
+            (t - self.a) / (self.b - self.a)
+        }
     }
 
     fn value(&self, u: f64) -> f64 {
@@ -58,7 +62,13 @@ impl Frame {
     /// height (bottom to top). A reversed range flips that axis; a log axis needs a
     /// positive range, otherwise everything maps to NaN.
     #[must_use]
-    pub fn new(rect: Rect, x_range: (f64, f64), x_scale: Scale, y_range: (f64, f64), y_scale: Scale) -> Frame {
+    pub fn new(
+        rect: Rect,
+        x_range: (f64, f64),
+        x_scale: Scale,
+        y_range: (f64, f64),
+        y_scale: Scale,
+    ) -> Frame {
         Frame { rect, x: Map::new(x_range, x_scale), y: Map::new(y_range, y_scale) }
     }
 
@@ -70,13 +80,13 @@ impl Frame {
 
     /// The canvas point of a data point (NaN coordinates when it cannot be shown).
     #[must_use]
-    pub fn to_canvas(&self, x: f64, y: f64) -> Point {
+    pub fn to_canvas(self, x: f64, y: f64) -> Point {
         let (px, py) = self.to_canvas_f64(x, y);
         Point::from_xy(px as f32, py as f32)
     }
 
     /// [`Frame::to_canvas`] in double precision (for clipping far-away points).
-    pub(crate) fn to_canvas_f64(&self, x: f64, y: f64) -> (f64, f64) {
+    pub(crate) fn to_canvas_f64(self, x: f64, y: f64) -> (f64, f64) {
         let r = self.rect;
         let px = f64::from(r.left) + self.x.unit(x) * f64::from(r.width());
         let py = f64::from(r.bottom) - self.y.unit(y) * f64::from(r.height());

@@ -15,13 +15,16 @@ use super::text::{Anchor, HAlign, TextStyle, measure};
 /// Line height of wrapped text, in multiples of the font size.
 pub const LINE_HEIGHT: f32 = 1.3;
 
+/// Rows and columns beyond this are ignored.
+const MAX_CELLS: usize = 256;
+
 /// A grid of equal panels: rows × columns, outer margin, gaps, a title strip at the top
 /// of every panel and an optional caption strip at the bottom of the canvas.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
-    /// Number of rows (at least 1 is used).
+    /// Number of rows (1 to 256 are used).
     pub rows: usize,
-    /// Number of columns (at least 1 is used).
+    /// Number of columns (1 to 256 are used).
     pub cols: usize,
     /// Empty border around everything.
     pub margin: f32,
@@ -65,7 +68,7 @@ impl Grid {
     }
 
     fn dims(&self) -> (usize, usize) {
-        (self.rows.max(1), self.cols.max(1))
+        (self.rows.clamp(1, MAX_CELLS), self.cols.clamp(1, MAX_CELLS))
     }
 
     /// The gap between the panels and the caption strip.
@@ -98,7 +101,8 @@ impl Grid {
                 });
             }
         }
-        let caption = (caption > 0.0).then(|| Rect::from_xywh(m, height - m - caption, (width - 2.0 * m).max(0.0), caption));
+        let caption = (caption > 0.0)
+            .then(|| Rect::from_xywh(m, height - m - caption, (width - 2.0 * m).max(0.0), caption));
         Layout { panels, caption }
     }
 
@@ -195,7 +199,12 @@ impl Canvas {
     /// Draws operators (`"+"`, `"="`, markup) centred in the gaps of a row of panels:
     /// `ops[i]` goes between panel `i` and `i + 1`. Returns their boxes.
     pub fn operators(&mut self, layout: &Layout, row: usize, ops: &[&str], style: &TextStyle) -> Vec<Rect> {
-        layout.gap_centers(row).into_iter().zip(ops).map(|(p, op)| self.text(p, op, style, Anchor::CENTER)).collect()
+        layout
+            .gap_centers(row)
+            .into_iter()
+            .zip(ops)
+            .map(|(p, op)| self.text(p, op, style, Anchor::CENTER))
+            .collect()
     }
 
     /// Draws markup wrapped to `rect`'s width, line after line from its top, aligned
@@ -213,7 +222,12 @@ impl Canvas {
         for (i, line) in wrap(markup, style, rect.width()).iter().enumerate() {
             // Baseline so that a line's capitals sit centred in its line box.
             let baseline = rect.top + lead * i as f32 + (lead + 0.72 * style.size) / 2.0;
-            let b = self.text(Point::from_xy(x, baseline), line, style, Anchor::new(align, super::text::VAlign::Baseline));
+            let b = self.text(
+                Point::from_xy(x, baseline),
+                line,
+                style,
+                Anchor::new(align, super::text::VAlign::Baseline),
+            );
             bounds = Some(bounds.map_or(b, |a| a.union(&b)));
         }
         bounds.unwrap_or(Rect::from_xywh(rect.left, rect.top, 0.0, 0.0))
@@ -243,7 +257,8 @@ mod tests {
             }
             // All contents have one size.
             let c0 = l.panels[0].content;
-            assert!(l.panels.iter().all(|p| (p.content.width() - c0.width()).abs() < 1e-3 && (p.content.height() - c0.height()).abs() < 1e-3));
+            assert!(l.panels.iter().all(|p| (p.content.width() - c0.width()).abs() < 1e-3
+                && (p.content.height() - c0.height()).abs() < 1e-3));
         }
     }
 
@@ -253,7 +268,10 @@ mod tests {
         let (w, h) = g.canvas_size(200.0, 150.0);
         let l = g.split(w, h);
         for p in &l.panels {
-            assert!((p.content.width() - 200.0).abs() < 1e-3 && (p.content.height() - 150.0).abs() < 1e-3, "{p:?}");
+            assert!(
+                (p.content.width() - 200.0).abs() < 1e-3 && (p.content.height() - 150.0).abs() < 1e-3,
+                "{p:?}"
+            );
         }
         assert!((l.panels[1].content.left - (12.0 + 200.0 + 16.0)).abs() < 1e-3);
     }
@@ -273,7 +291,9 @@ mod tests {
         for (b, w) in boxes.iter().zip(l.panels.windows(2)) {
             assert!(b.left >= w[0].content.right && b.right <= w[1].content.left, "{b:?}");
         }
-        assert!(g.split(10.0, 10.0).panels.iter().all(|p| p.content.width() >= 0.0 && p.content.height() >= 0.0));
+        assert!(
+            g.split(10.0, 10.0).panels.iter().all(|p| p.content.width() >= 0.0 && p.content.height() >= 0.0)
+        );
     }
 
     #[test]

@@ -218,18 +218,59 @@ fn command(chars: &[char], pos: &mut usize) -> Vec<Node> {
 /// The character a TeX command name stands for.
 fn symbol(name: &str) -> Option<char> {
     const GREEK: [(&str, char); 35] = [
-        ("alpha", 'α'), ("beta", 'β'), ("gamma", 'γ'), ("delta", 'δ'), ("epsilon", 'ε'),
-        ("varepsilon", 'ε'), ("zeta", 'ζ'), ("eta", 'η'), ("theta", 'θ'), ("vartheta", 'ϑ'),
-        ("iota", 'ι'), ("kappa", 'κ'), ("lambda", 'λ'), ("mu", 'μ'), ("nu", 'ν'), ("xi", 'ξ'),
-        ("pi", 'π'), ("rho", 'ρ'), ("sigma", 'σ'), ("tau", 'τ'), ("upsilon", 'υ'), ("phi", 'φ'),
-        ("varphi", 'φ'), ("chi", 'χ'), ("psi", 'ψ'), ("omega", 'ω'), ("Gamma", 'Γ'),
-        ("Delta", 'Δ'), ("Theta", 'Θ'), ("Lambda", 'Λ'), ("Pi", 'Π'), ("Sigma", 'Σ'),
-        ("Phi", 'Φ'), ("Psi", 'Ψ'), ("Omega", 'Ω'),
+        ("alpha", 'α'),
+        ("beta", 'β'),
+        ("gamma", 'γ'),
+        ("delta", 'δ'),
+        ("epsilon", 'ε'),
+        ("varepsilon", 'ε'),
+        ("zeta", 'ζ'),
+        ("eta", 'η'),
+        ("theta", 'θ'),
+        ("vartheta", 'ϑ'),
+        ("iota", 'ι'),
+        ("kappa", 'κ'),
+        ("lambda", 'λ'),
+        ("mu", 'μ'),
+        ("nu", 'ν'),
+        ("xi", 'ξ'),
+        ("pi", 'π'),
+        ("rho", 'ρ'),
+        ("sigma", 'σ'),
+        ("tau", 'τ'),
+        ("upsilon", 'υ'),
+        ("phi", 'φ'),
+        ("varphi", 'φ'),
+        ("chi", 'χ'),
+        ("psi", 'ψ'),
+        ("omega", 'ω'),
+        ("Gamma", 'Γ'),
+        ("Delta", 'Δ'),
+        ("Theta", 'Θ'),
+        ("Lambda", 'Λ'),
+        ("Pi", 'Π'),
+        ("Sigma", 'Σ'),
+        ("Phi", 'Φ'),
+        ("Psi", 'Ψ'),
+        ("Omega", 'Ω'),
     ];
     const SYMBOLS: [(&str, char); 16] = [
-        ("cdot", '·'), ("times", '×'), ("pm", '±'), ("le", '≤'), ("leq", '≤'), ("ge", '≥'),
-        ("geq", '≥'), ("ne", '≠'), ("neq", '≠'), ("approx", '≈'), ("infty", '∞'), ("to", '→'),
-        ("ll", '≪'), ("gg", '≫'), ("circ", '°'), ("sum", 'Σ'),
+        ("cdot", '·'),
+        ("times", '×'),
+        ("pm", '±'),
+        ("le", '≤'),
+        ("leq", '≤'),
+        ("ge", '≥'),
+        ("geq", '≥'),
+        ("ne", '≠'),
+        ("neq", '≠'),
+        ("approx", '≈'),
+        ("infty", '∞'),
+        ("to", '→'),
+        ("ll", '≪'),
+        ("gg", '≫'),
+        ("circ", '°'),
+        ("sum", 'Σ'),
     ];
     GREEK.iter().chain(SYMBOLS.iter()).find(|(n, _)| *n == name).map(|(_, c)| *c)
 }
@@ -267,13 +308,10 @@ fn push_char(out: &mut Vec<Node>, c: char, role: Role) {
 fn merge(nodes: Vec<Node>) -> Vec<Node> {
     let mut out: Vec<Node> = Vec::with_capacity(nodes.len());
     for n in nodes {
-        if let (Some(Node::Run { text, role }), Node::Run { text: t, role: r }) = (out.last_mut(), &n) {
-            if role == r {
-                text.push_str(t);
-                continue;
-            }
+        match (out.last_mut(), &n) {
+            (Some(Node::Run { text, role }), Node::Run { text: t, role: r }) if role == r => text.push_str(t),
+            _ => out.push(n),
         }
-        out.push(n);
     }
     out
 }
@@ -299,21 +337,14 @@ mod tests {
 
     #[test]
     fn subscript_on_italic_variable() {
-        assert_eq!(
-            parse("$k_d$"),
-            vec![scripts(vec![run("k", It)], vec![run("d", It)], vec![])]
-        );
+        assert_eq!(parse("$k_d$"), vec![scripts(vec![run("k", It)], vec![run("d", It)], vec![])]);
     }
 
     #[test]
     fn function_name_with_superscript() {
         assert_eq!(
             parse("$cos^α θ$"),
-            vec![
-                scripts(vec![run("cos", Up)], vec![], vec![run("α", It)]),
-                run(" ", Up),
-                run("θ", It),
-            ]
+            vec![scripts(vec![run("cos", Up)], vec![], vec![run("α", It)]), run(" ", Up), run("θ", It),]
         );
     }
 
@@ -378,16 +409,12 @@ mod tests {
     fn commands() {
         assert_eq!(
             parse(r"$f_{\text{att}} \cdot \alpha$"),
-            vec![
-                scripts(vec![run("f", It)], vec![run("att", Up)], vec![]),
-                run(" · ", Up),
-                run("α", It),
-            ]
+            vec![scripts(vec![run("f", It)], vec![run("att", Up)], vec![]), run(" · ", Up), run("α", It),]
         );
         assert_eq!(parse(r"$cos^\alpha$"), vec![scripts(vec![run("cos", Up)], vec![], vec![run("α", It)])]);
         assert_eq!(parse(r"$\foo x$"), vec![run("\\foo ", Up), run("x", It)]);
         assert_eq!(parse(r"$\text{ab$"), vec![run("ab", Up)]);
-        assert_eq!(parse(r"$x\$"), vec![run("x", It), run("\\", Up)]);
+        assert_eq!(parse(r"$x\$"), vec![run("$x$", Text)], "an escaped dollar does not close math");
     }
 
     #[test]
@@ -395,10 +422,7 @@ mod tests {
         assert_eq!(parse("$x_$"), vec![run("x", It), run("_", Up)]);
         assert_eq!(parse("a $b"), vec![run("a $b", Text)]);
         assert_eq!(parse("$}x$"), vec![run("}", Up), run("x", It)]);
-        assert_eq!(
-            parse("$x^{2$"),
-            vec![scripts(vec![run("x", It)], vec![], vec![run("2", Up)])]
-        );
+        assert_eq!(parse("$x^{2$"), vec![scripts(vec![run("x", It)], vec![], vec![run("2", Up)])]);
         let deep = format!("${}x{}$", "{".repeat(50), "}".repeat(50));
         assert!(!parse(&deep).is_empty());
         for s in ["$", "$$", "\\", "$\\$", "^", "$^$", "$_{$", "}{", "$x_1_2^3^4$"] {

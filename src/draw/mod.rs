@@ -18,6 +18,23 @@
 //!   upright digits and function names, `_` / `^` scripts ([`markup`] has the grammar).
 //!   Only the embedded DejaVu fonts are used, so output is identical everywhere.
 //!
+//! ```
+//! use std::f32::consts::FRAC_PI_2;
+//! use phongfig::draw::{Anchor, AngleStyle, ArrowStyle, Canvas, Color, Point, TextStyle};
+//!
+//! // 200 × 120 logical units at scale 2: 400 × 240 pixels, same layout.
+//! let mut canvas = Canvas::new(200.0, 120.0, 2.0, Color::WHITE).unwrap();
+//! assert_eq!((canvas.pixmap().width(), canvas.pixmap().height()), (400, 240));
+//! // The normal N points up: a math-sense angle of π/2.
+//! let p = Point::from_xy(100.0, 100.0);
+//! let n = Point::from_xy(p.x + 70.0 * FRAC_PI_2.cos(), p.y - 70.0 * FRAC_PI_2.sin());
+//! canvas.arrow(p, n, &ArrowStyle::new(2.0, Color::BLACK));
+//! let label = canvas.text(n, "$N$", &TextStyle::new(14.0), Anchor::BOTTOM_CENTER);
+//! assert!(label.bottom <= n.y && n.y < 31.0);
+//! canvas.angle_mark(p, 30.0, FRAC_PI_2, 2.3, "$θ$", &AngleStyle::default());
+//! assert!(canvas.overlapping_text().is_empty() && canvas.out_of_bounds().is_empty());
+//! ```
+//!
 //! # Design
 //!
 //! Data → pixel mapping ([`Frame`], [`Axis`] ticks) is kept apart from drawing
@@ -48,7 +65,7 @@ pub mod ticks;
 
 pub use axis::{Axis, AxisKind, Tick};
 pub use canvas::{Canvas, Drawn, TextBox};
-pub use font::{Face, has_glyph};
+pub use font::has_glyph;
 pub use frame::{Frame, Scale};
 pub use geom::Rect;
 pub use layout::{Grid, LINE_HEIGHT, Layout, Panel, caption_height, wrap};

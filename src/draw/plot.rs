@@ -14,11 +14,11 @@ use tiny_skia::{Color, Point};
 
 use super::axis::{Axis, Tick};
 use super::canvas::Canvas;
-use super::frame::Frame;
+use super::frame::{Frame, Scale};
 use super::geom::Rect;
 use super::sample::{clip, sample};
 use super::shapes::Stroke;
-use super::text::{Anchor, TextStyle, anchored_box, measure};
+use super::text::{Anchor, TextMetrics, TextStyle, anchored_box, measure};
 
 /// Colours, sizes and strokes of a plot's furniture.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,7 +130,15 @@ impl Plot {
     #[must_use]
     pub fn with_style(rect: Rect, x: Axis, y: Axis, style: PlotStyle) -> Plot {
         let mut area = rect.inset(30.0);
-        let mut plot = Plot { x, y, style, outer: rect, frame: Frame::new(area, (0.0, 1.0), Default::default(), (0.0, 1.0), Default::default()), x_ticks: Vec::new(), y_ticks: Vec::new() };
+        let mut plot = Plot {
+            x,
+            y,
+            style,
+            outer: rect,
+            frame: Frame::new(area, (0.0, 1.0), Scale::Linear, (0.0, 1.0), Scale::Linear),
+            x_ticks: Vec::new(),
+            y_ticks: Vec::new(),
+        };
         // Twice: tick counts depend on the area, margins on the tick labels.
         for _ in 0..2 {
             plot.x_ticks = plot.x.ticks(target(area.width(), 70.0));
@@ -144,28 +152,35 @@ impl Plot {
     /// The data area: `rect` minus the margins for tick labels and titles.
     fn data_area(&self) -> Rect {
         let s = &self.style;
-        let labels = |ticks: &[Tick]| -> Vec<(f64, f32, f32)> {
+        let labels = |ticks: &[Tick]| -> Vec<(f64, TextMetrics)> {
             ticks
                 .iter()
                 .filter_map(|t| t.label.as_ref().map(|l| (t.value, measure(l, &s.tick_text))))
-                .map(|(v, m)| (v, m.width, m.height()))
                 .collect()
         };
         let (xl, yl) = (labels(&self.x_ticks), labels(&self.y_ticks));
-        let title_h = |label: &str| if label.is_empty() { 0.0 } else { measure(label, &s.title_text).height() + s.pad };
-        let label_h = xl.iter().map(|l| l.2).fold(0.0, f32::max);
-        let label_w = yl.iter().map(|l| l.1).fold(0.0, f32::max);
+        let title_h =
+            |label: &str| if label.is_empty() { 0.0 } else { measure(label, &s.title_text).height() + s.pad };
+        let label_h = xl.iter().map(|l| l.1.height()).fold(0.0, f32::max);
+        let label_w = yl.iter().map(|l| l.1.width).fold(0.0, f32::max);
         let reach = s.tick_length + s.pad;
         let mut left = reach + label_w + s.pad + title_h(&self.y.label);
-        let bottom = reach + label_h + s.pad + title_h(&self.x.label);
-        let top = yl.iter().map(|l| l.2 / 2.0).fold(s.axis.width, f32::max);
+        let bottom = self.x_label_gap() + label_h + s.pad + title_h(&self.x.label);
+        // The top y label is centred (at `middle`) on the top edge.
+        let top = yl.iter().map(|l| l.1.ascent - l.1.middle).fold(s.axis.width, f32::max);
         let mut right = s.axis.width;
         // Labels centred on ticks near the ends stick out sideways.
         let r = self.outer;
-        let unit = Frame::new(Rect::from_ltrb(0.0, 0.0, 1.0, 1.0), self.x.range, self.x.scale, (0.0, 1.0), Default::default());
+        let unit = Frame::new(
+            Rect::from_ltrb(0.0, 0.0, 1.0, 1.0),
+            self.x.range,
+            self.x.scale,
+            (0.0, 1.0),
+            Scale::Linear,
+        );
         let width = (r.width() - left - right).max(0.0);
-        for &(v, w, _) in &xl {
-            let u = unit.to_canvas(v, 0.0).x;
+        for &(v, m) in &xl {
+            let (u, w) = (unit.to_canvas(v, 0.0).x, m.width);
             if u.is_finite() {
                 left = left.max(w / 2.0 - u * width + 1.0);
                 right = right.max(w / 2.0 - (1.0 - u) * width + 1.0);
@@ -173,6 +188,15 @@ impl Plot {
         }
         let a = Rect::from_ltrb(r.left + left, r.top + top, r.right - right, r.bottom - bottom);
         if a.width() <= 0.0 || a.height() <= 0.0 { Rect::from_xywh(a.left, a.top, 0.0, 0.0) } else { a }
+    }
+
+    /// Distance from the data area's bottom to the top of the x tick labels: below the
+    /// ticks, and below the lowest y tick label (centred on the bottom edge) so the two
+    /// never meet in the corner.
+    fn x_label_gap(&self) -> f32 {
+        let s = &self.style;
+        let m = measure("0", &s.tick_text);
+        (s.tick_length + s.pad).max(m.middle + m.descent + 1.0)
     }
 
     /// The data → canvas mapping of the data area.
@@ -226,19 +250,29 @@ impl Plot {
             }
         }
         let w = s.axis.width;
-        let snapped = Rect::from_ltrb(canvas.snap(a.left, w), canvas.snap(a.top, w), canvas.snap(a.right, w), canvas.snap(a.bottom, w));
+        let snapped = Rect::from_ltrb(
+            canvas.snap(a.left, w),
+            canvas.snap(a.top, w),
+            canvas.snap(a.right, w),
+            canvas.snap(a.bottom, w),
+        );
         canvas.stroke_rect(snapped, &s.axis);
         let tick_len = |t: &Tick| if t.label.is_some() { s.tick_length } else { s.tick_length * 0.6 };
         let label_gap = s.tick_length + s.pad;
+        let x_label_gap = self.x_label_gap();
         for t in &self.x_ticks {
             let x = f.to_canvas(t.value, 0.0).x;
             if !inside(x, a.left, a.right) {
                 continue;
             }
             let xs = canvas.snap(x, w);
-            canvas.line(Point::from_xy(xs, snapped.bottom), Point::from_xy(xs, snapped.bottom + tick_len(t)), &s.axis);
+            canvas.line(
+                Point::from_xy(xs, snapped.bottom),
+                Point::from_xy(xs, snapped.bottom + tick_len(t)),
+                &s.axis,
+            );
             if let Some(l) = &t.label {
-                canvas.text(Point::from_xy(x, a.bottom + label_gap), l, &s.tick_text, Anchor::TOP_CENTER);
+                canvas.text(Point::from_xy(x, a.bottom + x_label_gap), l, &s.tick_text, Anchor::TOP_CENTER);
             }
         }
         for t in &self.y_ticks {
@@ -247,19 +281,34 @@ impl Plot {
                 continue;
             }
             let ys = canvas.snap(y, w);
-            canvas.line(Point::from_xy(snapped.left - tick_len(t), ys), Point::from_xy(snapped.left, ys), &s.axis);
+            canvas.line(
+                Point::from_xy(snapped.left - tick_len(t), ys),
+                Point::from_xy(snapped.left, ys),
+                &s.axis,
+            );
             if let Some(l) = &t.label {
                 canvas.text(Point::from_xy(a.left - label_gap, y), l, &s.tick_text, Anchor::MIDDLE_RIGHT);
             }
         }
         let r = self.outer;
         if !self.x.label.is_empty() {
-            canvas.text(Point::from_xy(a.center().x, r.bottom), &self.x.label, &s.title_text, Anchor::BOTTOM_CENTER);
+            canvas.text(
+                Point::from_xy(a.center().x, r.bottom),
+                &self.x.label,
+                &s.title_text,
+                Anchor::BOTTOM_CENTER,
+            );
         }
         if !self.y.label.is_empty() {
             let m = measure(&self.y.label, &s.title_text);
             let at = Point::from_xy(r.left + m.height() / 2.0, a.center().y);
-            canvas.text_rotated(at, &self.y.label, &s.title_text, Anchor::CENTER, std::f32::consts::FRAC_PI_2);
+            canvas.text_rotated(
+                at,
+                &self.y.label,
+                &s.title_text,
+                Anchor::CENTER,
+                std::f32::consts::FRAC_PI_2,
+            );
         }
     }
 
@@ -309,7 +358,13 @@ impl Plot {
     /// label next to point `i`: the first of eight positions around the marker
     /// (upper right first) that stays inside the data area and clear of every marker and
     /// earlier label. Points outside the area are skipped. Returns the label boxes.
-    pub fn points(&self, canvas: &mut Canvas, points: &[(f64, f64)], marker: &Marker, labels: &[&str]) -> Vec<Rect> {
+    pub fn points(
+        &self,
+        canvas: &mut Canvas,
+        points: &[(f64, f64)],
+        marker: &Marker,
+        labels: &[&str],
+    ) -> Vec<Rect> {
         let a = self.area();
         let shown: Vec<(usize, Point)> = points
             .iter()
@@ -321,7 +376,8 @@ impl Plot {
         for &(_, p) in &shown {
             draw_marker(canvas, p, marker);
         }
-        let mut taken: Vec<Rect> = shown.iter().map(|(_, p)| Rect::from_center(*p, 2.0 * half + 2.0, 2.0 * half + 2.0)).collect();
+        let mut taken: Vec<Rect> =
+            shown.iter().map(|(_, p)| Rect::from_center(*p, 2.0 * half + 2.0, 2.0 * half + 2.0)).collect();
         let mut boxes = Vec::new();
         let style = &self.style.label_text;
         for &(i, p) in &shown {
@@ -340,9 +396,12 @@ impl Plot {
                 ((0.0, -d), Anchor::BOTTOM_CENTER),
                 ((0.0, d), Anchor::TOP_CENTER),
             ];
-            let place = |(dx, dy): (f32, f32), anchor: Anchor| anchored_box(Point::from_xy(p.x + dx, p.y + dy), &m, anchor);
+            let place = |(dx, dy): (f32, f32), anchor: Anchor| {
+                anchored_box(Point::from_xy(p.x + dx, p.y + dy), &m, anchor)
+            };
             let fits = |r: &Rect| a.contains_rect(r, 0.01) && !taken.iter().any(|t| t.intersects(r));
-            let (off, anchor) = spots.iter().copied().find(|&(o, an)| fits(&place(o, an))).unwrap_or(spots[0]);
+            let (off, anchor) =
+                spots.iter().copied().find(|&(o, an)| fits(&place(o, an))).unwrap_or(spots[0]);
             let r = canvas.text(Point::from_xy(p.x + off.0, p.y + off.1), label, style, anchor);
             taken.push(r);
             boxes.push(r);
@@ -374,7 +433,12 @@ impl Plot {
         let bx = Rect::from_xywh(x, y, w, h);
         canvas.fill_rect(bx, Color::from_rgba8(255, 255, 255, 235));
         let bw = 1.0;
-        let frame = Rect::from_ltrb(canvas.snap(bx.left, bw), canvas.snap(bx.top, bw), canvas.snap(bx.right, bw), canvas.snap(bx.bottom, bw));
+        let frame = Rect::from_ltrb(
+            canvas.snap(bx.left, bw),
+            canvas.snap(bx.top, bw),
+            canvas.snap(bx.right, bw),
+            canvas.snap(bx.bottom, bw),
+        );
         canvas.stroke_rect(frame, &Stroke::new(bw, Color::from_rgba8(190, 190, 190, 255)));
         for (i, (label, stroke)) in entries.iter().enumerate() {
             let top = y + pad + row * i as f32;
@@ -382,7 +446,12 @@ impl Plot {
             // The line sample sits at the height of a minus sign (the math axis).
             let ly = baseline - 0.3 * style.size;
             canvas.line(Point::from_xy(x + pad, ly), Point::from_xy(x + pad + sample_len, ly), stroke);
-            canvas.text(Point::from_xy(x + pad + sample_len + gap, baseline), label, style, Anchor::BASELINE_LEFT);
+            canvas.text(
+                Point::from_xy(x + pad + sample_len + gap, baseline),
+                label,
+                style,
+                Anchor::BASELINE_LEFT,
+            );
         }
         bx
     }
@@ -396,17 +465,30 @@ fn target(len: f32, per: f32) -> usize {
 fn draw_marker(canvas: &mut Canvas, p: Point, marker: &Marker) {
     let r = marker.size / 2.0;
     let stroke = marker.stroke.as_ref();
-    let pts = |v: &[(f32, f32)]| v.iter().map(|&(x, y)| Point::from_xy(p.x + x * r, p.y + y * r)).collect::<Vec<_>>();
+    let pts = |v: &[(f32, f32)]| {
+        v.iter().map(|&(x, y)| Point::from_xy(p.x + x * r, p.y + y * r)).collect::<Vec<_>>()
+    };
     match marker.shape {
         MarkerShape::Circle => canvas.circle(p, r, Some(marker.fill), stroke),
-        MarkerShape::Square => canvas.polygon(&pts(&[(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]), Some(marker.fill), stroke),
-        MarkerShape::Diamond => canvas.polygon(&pts(&[(0.0, -1.3), (1.3, 0.0), (0.0, 1.3), (-1.3, 0.0)]), Some(marker.fill), stroke),
-        MarkerShape::Triangle => canvas.polygon(&pts(&[(0.0, -1.2), (1.1, 0.8), (-1.1, 0.8)]), Some(marker.fill), stroke),
+        MarkerShape::Square => canvas.polygon(
+            &pts(&[(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]),
+            Some(marker.fill),
+            stroke,
+        ),
+        MarkerShape::Diamond => canvas.polygon(
+            &pts(&[(0.0, -1.3), (1.3, 0.0), (0.0, 1.3), (-1.3, 0.0)]),
+            Some(marker.fill),
+            stroke,
+        ),
+        MarkerShape::Triangle => {
+            canvas.polygon(&pts(&[(0.0, -1.2), (1.1, 0.8), (-1.1, 0.8)]), Some(marker.fill), stroke)
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::canvas::Drawn;
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
@@ -436,7 +518,11 @@ mod tests {
     #[test]
     fn curve_is_clipped_to_the_area() {
         let mut c = canvas();
-        let p = Plot::new(Rect::from_xywh(0.0, 0.0, 400.0, 300.0), Axis::linear(0.0, 5.0, ""), Axis::linear(0.0, 1.0, ""));
+        let p = Plot::new(
+            Rect::from_xywh(0.0, 0.0, 400.0, 300.0),
+            Axis::linear(0.0, 5.0, ""),
+            Axis::linear(0.0, 1.0, ""),
+        );
         let s = Stroke::new(2.0, Color::BLACK);
         p.curve(&mut c, &|d| 1.0 / (d * d), &s);
         let area = p.area().outset(1.0 + 1e-3);
@@ -454,7 +540,11 @@ mod tests {
     #[test]
     fn point_labels_avoid_markers_and_each_other() {
         let mut c = canvas();
-        let p = Plot::new(Rect::from_xywh(0.0, 0.0, 400.0, 300.0), Axis::log(1.0, 100.0, ""), Axis::log(1.0, 100.0, ""));
+        let p = Plot::new(
+            Rect::from_xywh(0.0, 0.0, 400.0, 300.0),
+            Axis::log(1.0, 100.0, ""),
+            Axis::log(1.0, 100.0, ""),
+        );
         let pts = [(2.0, 2.0), (2.2, 2.1), (2.4, 2.0), (90.0, 90.0), (50.0, 95.0)];
         let boxes = p.points(&mut c, &pts, &Marker::circle(6.0, Color::BLACK), &["A", "B", "C", "D", "E"]);
         assert_eq!(boxes.len(), 5);
@@ -466,9 +556,70 @@ mod tests {
     }
 
     #[test]
+    fn layout_is_the_same_at_every_scale() {
+        let draw = |scale: f32| {
+            let mut c = Canvas::new(400.0, 300.0, scale, Color::WHITE).unwrap();
+            let p = Plot::new(
+                Rect::from_xywh(5.0, 5.0, 390.0, 290.0),
+                Axis::degrees(0.0, FRAC_PI_2, "$θ$"),
+                Axis::log(0.01, 1.0, "$I$"),
+            );
+            p.draw_frame(&mut c);
+            p.legend(&mut c, &[("$α = 2$", Stroke::new(1.0, Color::BLACK))], Corner::TopRight);
+            p.points(&mut c, &[(0.3, 0.1)], &Marker::circle(5.0, Color::BLACK), &["$P$"]);
+            let keep = |d: &&Drawn| matches!(d, Drawn::Text { .. } | Drawn::Arrow { .. });
+            (c.drawn().iter().filter(keep).cloned().collect::<Vec<_>>(), c.pixmap().width())
+        };
+        let ((one, w1), (two, w2)) = (draw(1.0), draw(2.0));
+        assert_eq!((w1, w2), (400, 800));
+        assert!(one.len() > 10);
+        assert_eq!(one, two);
+    }
+
+    #[test]
+    fn hostile_input_never_panics() {
+        let mut c = Canvas::new(200.0, 150.0, 1.5, Color::WHITE).unwrap();
+        let (nan, inf) = (f64::NAN, f64::INFINITY);
+        let black = Stroke::new(1.0, Color::BLACK);
+        let axes = [
+            (Axis::linear(nan, 1.0, "$"), Axis::log(-1.0, 0.0, "}{")),
+            (Axis::log(1e-300, 1e300, ""), Axis::linear(-1e308, 1e308, "")),
+            (Axis::degrees(0.0, 1e20, "x"), Axis::linear(1.0, 1.0, "$x_$")),
+            (Axis::linear(0.0, inf, ""), Axis::degrees(-inf, 0.0, "")),
+        ];
+        let rects = [
+            Rect::from_xywh(0.0, 0.0, 200.0, 150.0),
+            Rect::from_xywh(0.0, 0.0, 5.0, 5.0),
+            Rect::from_xywh(f32::NAN, 0.0, 10.0, 10.0),
+        ];
+        for (x, y) in &axes {
+            for rect in rects {
+                let p = Plot::new(rect, x.clone(), y.clone());
+                p.draw_frame(&mut c);
+                p.curve(&mut c, &|x| 1.0 / x, &black);
+                p.curve(&mut c, &|_| nan, &black);
+                p.curve(&mut c, &|x| (x * 1e6).sin() * 1e300, &Stroke::new(f32::NAN, Color::BLACK));
+                p.points(
+                    &mut c,
+                    &[(nan, 1.0), (1.0, inf), (0.5, 0.5)],
+                    &Marker::circle(4.0, Color::BLACK),
+                    &["a", "", "c", "d"],
+                );
+                p.legend(&mut c, &[("$", Stroke::new(f32::NAN, Color::BLACK))], Corner::BottomLeft);
+                p.legend(&mut c, &[], Corner::TopLeft);
+                p.polyline(&mut c, &[(nan, nan), (1.0, 1.0)], &black);
+            }
+        }
+    }
+
+    #[test]
     fn legend_sits_in_its_corner() {
         let mut c = canvas();
-        let p = Plot::new(Rect::from_xywh(0.0, 0.0, 400.0, 300.0), Axis::linear(0.0, 1.0, "x"), Axis::linear(0.0, 1.0, "y"));
+        let p = Plot::new(
+            Rect::from_xywh(0.0, 0.0, 400.0, 300.0),
+            Axis::linear(0.0, 1.0, "x"),
+            Axis::linear(0.0, 1.0, "y"),
+        );
         let s = Stroke::new(1.5, Color::BLACK);
         let r = p.legend(&mut c, &[("$α = 1$", s), ("$α = 100$", s.dashed(4.0, 2.0))], Corner::TopRight);
         assert!(p.area().contains_rect(&r, 0.0));

@@ -63,7 +63,15 @@ impl PolarPlot {
     pub fn new(center: Point, radius: f32, r_max: f64, theta: (f64, f64)) -> PolarPlot {
         let (a, b) = (theta.0.min(theta.1), theta.0.max(theta.1));
         let b = b.min(a + 2.0 * PI);
-        PolarPlot { center, radius, r_max, theta: (a, b), zero: 0.0, symmetric: false, style: PolarStyle::default() }
+        PolarPlot {
+            center,
+            radius,
+            r_max,
+            theta: (a, b),
+            zero: 0.0,
+            symmetric: false,
+            style: PolarStyle::default(),
+        }
     }
 
     /// The largest plot of the sector that fits, labels included, inside `rect`.
@@ -75,12 +83,13 @@ impl PolarPlot {
         let mut pts = vec![Point::zero(), dir(t0 as f32), dir(t1 as f32)];
         let first = (t0 / (PI / 2.0)).ceil() as i64;
         let last = (t1 / (PI / 2.0)).floor() as i64;
-        pts.extend((first..=last.min(first + 4)).map(|k| dir((k as f64 * PI / 2.0) as f32)));
+        pts.extend((first..=last.min(first.saturating_add(4))).map(|k| dir((k as f64 * PI / 2.0) as f32)));
         let unit = Rect::from_points(pts).unwrap_or_default();
         let m = measure("180°", &p.style.tick_text);
         let (mx, my) = (p.style.pad + m.width + 1.0, p.style.pad + m.height() + 1.0);
         let avail = Rect::from_ltrb(rect.left + mx, rect.top + my, rect.right - mx, rect.bottom - my);
-        let radius = (avail.width() / unit.width().max(1e-3)).min(avail.height() / unit.height().max(1e-3)).max(0.0);
+        let radius =
+            (avail.width() / unit.width().max(1e-3)).min(avail.height() / unit.height().max(1e-3)).max(0.0);
         let c = avail.center();
         let uc = unit.center();
         p.center = Point::from_xy(c.x - uc.x * radius, c.y - uc.y * radius);
@@ -115,18 +124,24 @@ impl PolarPlot {
 
     /// The canvas point at angle `theta` (radians, math sense) and radius `r`.
     #[must_use]
-    pub fn to_canvas(&self, theta: f64, r: f64) -> Point {
+    pub fn to_canvas(self, theta: f64, r: f64) -> Point {
         let (x, y) = self.to_canvas_f64(theta, r);
         Point::from_xy(x as f32, y as f32)
     }
 
-    fn to_canvas_f64(&self, theta: f64, r: f64) -> (f64, f64) {
+    fn to_canvas_f64(self, theta: f64, r: f64) -> (f64, f64) {
         let d = r / self.r_max * f64::from(self.radius);
         (f64::from(self.center.x) + d * theta.cos(), f64::from(self.center.y) - d * theta.sin())
     }
 
     fn valid(&self) -> bool {
-        self.center.is_finite() && self.radius.is_finite() && self.radius > 0.0 && self.r_max.is_finite() && self.r_max > 0.0 && self.theta.0.is_finite() && self.theta.1.is_finite()
+        self.center.is_finite()
+            && self.radius.is_finite()
+            && self.radius > 0.0
+            && self.r_max.is_finite()
+            && self.r_max > 0.0
+            && self.theta.0.is_finite()
+            && self.theta.1.is_finite()
     }
 
     fn full_turn(&self) -> bool {
@@ -162,10 +177,12 @@ impl PolarPlot {
         }
         let k0 = (t0.to_degrees() / 15.0 - 1e-9).ceil() as i64;
         let k1 = (t1.to_degrees() / 15.0 + 1e-9).floor() as i64;
-        let k1 = if self.full_turn() { k1.min(k0 + 23) } else { k1 };
+        // At most one turn of spokes (also when huge angles have lost their precision).
+        let k1 = k1.min(k0.saturating_add(if self.full_turn() { 23 } else { 24 }));
         for k in k0..=k1 {
             let theta = (k as f64 * 15.0).to_radians();
-            let edge = !self.full_turn() && (k == k0 && (theta - t0).abs() < 1e-6 || k == k1 && (theta - t1).abs() < 1e-6);
+            let edge = !self.full_turn()
+                && (k == k0 && (theta - t0).abs() < 1e-6 || k == k1 && (theta - t1).abs() < 1e-6);
             let tip = self.to_canvas(theta, self.r_max);
             if !edge {
                 canvas.line(c, tip, &s.grid);
@@ -223,7 +240,11 @@ impl PolarPlot {
             return;
         }
         let screen: Vec<(f64, f64)> = points.iter().map(|&(t, r)| self.to_canvas_f64(t, r)).collect();
-        let pieces: Vec<Vec<(f64, f64)>> = screen.split(|p| !(p.0.is_finite() && p.1.is_finite())).filter(|p| p.len() >= 2).map(<[_]>::to_vec).collect();
+        let pieces: Vec<Vec<(f64, f64)>> = screen
+            .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+            .filter(|p| p.len() >= 2)
+            .map(<[_]>::to_vec)
+            .collect();
         self.draw_pieces(canvas, &pieces, stroke);
     }
 
@@ -289,10 +310,32 @@ mod tests {
     }
 
     #[test]
+    fn hostile_input_never_panics() {
+        let mut c = Canvas::new(100.0, 100.0, 1.0, Color::WHITE).unwrap();
+        let s = Stroke::new(1.0, Color::BLACK);
+        for theta in [(0.0, 0.0), (1e30, 1e30 + 1.0), (f64::NAN, 1.0), (-1e300, 1e300), (3.0, -3.0)] {
+            for rect in [
+                Rect::from_xywh(0.0, 0.0, 100.0, 100.0),
+                Rect::from_xywh(0.0, 0.0, 0.0, 0.0),
+                Rect::from_xywh(f32::NAN, 0.0, 1.0, 1.0),
+            ] {
+                let p = PolarPlot::fit(rect, 1.0, theta).labels_from(f64::NAN, true);
+                p.draw_frame(&mut c);
+                p.curve(&mut c, &|t| 1.0 / t, &s);
+                p.polyline(&mut c, &[(0.0, f64::INFINITY), (1.0, 1.0)], &s);
+            }
+        }
+    }
+
+    #[test]
     fn bad_input_draws_nothing() {
         let mut c = Canvas::new(100.0, 100.0, 1.0, Color::WHITE).unwrap();
         PolarPlot::new(Point::from_xy(50.0, 50.0), 40.0, 0.0, (0.0, PI)).draw_frame(&mut c);
-        PolarPlot::new(Point::from_xy(50.0, 50.0), f32::NAN, 1.0, (0.0, PI)).curve(&mut c, &|_| 1.0, &Stroke::new(1.0, Color::BLACK));
+        PolarPlot::new(Point::from_xy(50.0, 50.0), f32::NAN, 1.0, (0.0, PI)).curve(
+            &mut c,
+            &|_| 1.0,
+            &Stroke::new(1.0, Color::BLACK),
+        );
         assert!(c.drawn().is_empty());
     }
 }

@@ -45,7 +45,15 @@ pub(crate) fn sample(map: &dyn Fn(f64) -> P, visible: Rect, tol: f64) -> Vec<Vec
     out
 }
 
-fn refine(map: &dyn Fn(f64) -> P, a: (f64, P), b: (f64, P), depth: u32, tol: f64, v: &[f64; 4], out: &mut Vec<P>) {
+fn refine(
+    map: &dyn Fn(f64) -> P,
+    a: (f64, P),
+    b: (f64, P),
+    depth: u32,
+    tol: f64,
+    v: &[f64; 4],
+    out: &mut Vec<P>,
+) {
     if depth < MAX_DEPTH {
         let um = (a.0 + b.0) / 2.0;
         let m = map(um);
@@ -66,7 +74,11 @@ fn needs_split(a: P, m: P, b: P, tol: f64, v: &[f64; 4]) -> bool {
     }
     // All three beyond the same edge: invisible, leave it coarse.
     let beyond = |f: &dyn Fn(P) -> bool| f(a) && f(m) && f(b);
-    if beyond(&|p| p.0 < v[0]) || beyond(&|p| p.1 < v[1]) || beyond(&|p| p.0 > v[2]) || beyond(&|p| p.1 > v[3]) {
+    if beyond(&|p| p.0 < v[0])
+        || beyond(&|p| p.1 < v[1])
+        || beyond(&|p| p.0 > v[2])
+        || beyond(&|p| p.1 > v[3])
+    {
         return false;
     }
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
@@ -74,7 +86,11 @@ fn needs_split(a: P, m: P, b: P, tol: f64, v: &[f64; 4]) -> bool {
     if len > MAX_CHORD {
         return true;
     }
-    let dev = if len < 1e-12 { (m.0 - a.0).hypot(m.1 - a.1) } else { ((m.0 - a.0) * dy - (m.1 - a.1) * dx).abs() / len };
+    let dev = if len < 1e-12 {
+        (m.0 - a.0).hypot(m.1 - a.1)
+    } else {
+        ((m.0 - a.0) * dy - (m.1 - a.1) * dx).abs() / len
+    };
     dev > tol
 }
 
@@ -190,7 +206,13 @@ mod tests {
         let pts = [(-10.0, 50.0), (50.0, 50.0), (50.0, 150.0), (60.0, 150.0), (60.0, 50.0), (200.0, 50.0)];
         let runs = clip(&pts, VIS);
         assert_eq!(runs.len(), 2, "{runs:?}");
-        assert_eq!(runs[0], vec![Point::from_xy(0.0, 50.0), Point::from_xy(50.0, 50.0), Point::from_xy(50.0, 100.0)]);
-        assert_eq!(runs[1], vec![Point::from_xy(60.0, 100.0), Point::from_xy(60.0, 50.0), Point::from_xy(100.0, 50.0)]);
+        assert_eq!(
+            runs[0],
+            vec![Point::from_xy(0.0, 50.0), Point::from_xy(50.0, 50.0), Point::from_xy(50.0, 100.0)]
+        );
+        assert_eq!(
+            runs[1],
+            vec![Point::from_xy(60.0, 100.0), Point::from_xy(60.0, 50.0), Point::from_xy(100.0, 50.0)]
+        );
     }
 }

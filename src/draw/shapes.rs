@@ -142,7 +142,11 @@ pub(crate) fn push_arc(pb: &mut PathBuilder, c: Point, r: f32, a0: f32, a1: f32,
     // d/da of at(a), per unit radius: (-sin a, -cos a).
     let tangent = |a: f32| Point::from_xy(-a.sin(), -a.cos());
     let p0 = at(a0);
-    if start { pb.move_to(p0.x, p0.y) } else { pb.line_to(p0.x, p0.y) }
+    if start {
+        pb.move_to(p0.x, p0.y)
+    } else {
+        pb.line_to(p0.x, p0.y)
+    }
     for i in 0..n {
         let (t0, t1) = (a0 + d * i as f32, a0 + d * (i + 1) as f32);
         let (p0, p3) = (at(t0), at(t1));
@@ -208,7 +212,15 @@ impl Canvas {
     /// Marks the angle from `a0` to `a1` at `center` with an arc of `radius` and puts
     /// `label` (markup) just outside the arc at its mid-angle, `style.gap` away from it.
     /// Returns the label's box (empty at `center` when there is no label).
-    pub fn angle_mark(&mut self, center: Point, radius: f32, a0: f32, a1: f32, label: &str, style: &AngleStyle) -> Rect {
+    pub fn angle_mark(
+        &mut self,
+        center: Point,
+        radius: f32,
+        a0: f32,
+        a1: f32,
+        label: &str,
+        style: &AngleStyle,
+    ) -> Rect {
         self.arc(center, radius, a0, a1, &style.stroke);
         let mid = (a0 + a1) / 2.0;
         let m = measure(label, &style.text);
@@ -225,10 +237,11 @@ impl Canvas {
     pub fn arrow(&mut self, tail: Point, tip: Point, style: &ArrowStyle) {
         let Some(geom) = arrow_geometry(tail, tip, style) else { return };
         let mut bounds = Rect::from_points(geom.head).unwrap_or_default();
-        if let Some(shaft) = polyline_path(&[tail, geom.shaft_end], false) {
-            if self.paint_stroke(&shaft, &style.stroke) {
+        match polyline_path(&[tail, geom.shaft_end], false) {
+            Some(shaft) if self.paint_stroke(&shaft, &style.stroke) => {
                 bounds = bounds.union(&Rect::from(shaft.bounds()).outset(style.stroke.width / 2.0));
             }
+            _ => {}
         }
         if let Some(head) = polyline_path(&geom.head, true) {
             self.paint_fill(&head, style.stroke.color, Transform::identity());
@@ -337,7 +350,8 @@ mod tests {
     #[test]
     fn polyline_splits_at_nan() {
         let mut c = Canvas::new(50.0, 50.0, 1.0, Color::WHITE).unwrap();
-        let pts = [(1.0, 1.0), (5.0, 5.0), (f32::NAN, 0.0), (10.0, 10.0), (20.0, 10.0)].map(|(x, y)| Point::from_xy(x, y));
+        let pts = [(1.0, 1.0), (5.0, 5.0), (f32::NAN, 0.0), (10.0, 10.0), (20.0, 10.0)]
+            .map(|(x, y)| Point::from_xy(x, y));
         c.polyline(&pts, &Stroke::new(1.0, Color::BLACK));
         assert_eq!(c.drawn().len(), 2);
     }

@@ -6,7 +6,7 @@
 //! below the baseline, widened to the ink of every glyph (accents, sub- and
 //! superscripts). Using the nominal heights rather than pure ink keeps labels of one
 //! row on one baseline whatever letters they contain; [`VAlign::Middle`] centres on the
-//! capitals (top of box to baseline), which is where the eye puts a label's centre.
+//! capitals, which is where the eye puts a label's centre.
 //!
 //! Sub- and superscripts are set at 0.7 of their parent size (never below half the
 //! style size), superscripts 0.42 em up (more over a base that is itself taller than a
@@ -82,6 +82,9 @@ pub struct TextMetrics {
     pub ascent: f32,
     /// Extent below the baseline (positive).
     pub descent: f32,
+    /// Height of the optical centre above the baseline: half the capital height of the
+    /// style, whatever the label contains (see [`VAlign::Middle`]).
+    pub middle: f32,
 }
 
 impl TextMetrics {
@@ -110,9 +113,9 @@ pub enum VAlign {
     Baseline,
     /// The point is at the top of the layout box.
     Top,
-    /// The point is halfway between the top of the box and the baseline: the optical
-    /// centre of a label (descenders hang below it), the same for every label of one
-    /// style without accents or superscripts, so a row of centred titles shares a baseline.
+    /// The point is half a capital height above the baseline: the optical centre of a
+    /// label. It depends only on the style, so centred titles of one style share a
+    /// baseline and a tick label `10⁻⁶` centres its digits, not its exponent, on the tick.
     Middle,
     /// The point is at the bottom of the layout box.
     Bottom,
@@ -167,7 +170,7 @@ impl Anchor {
         let dy = match self.v {
             VAlign::Baseline => 0.0,
             VAlign::Top => m.ascent,
-            VAlign::Middle => m.ascent / 2.0,
+            VAlign::Middle => m.middle,
             VAlign::Bottom => -m.descent,
         };
         (dx, dy)
@@ -187,8 +190,9 @@ pub(crate) fn place_outside(c: Point, u: Point, d: f32, m: &TextMetrics) -> Poin
     // Distance from the box centre to its edge along u (the box's support function).
     let reach = u.x.abs() * m.width / 2.0 + u.y.abs() * m.height() / 2.0;
     let box_center = Point::from_xy(c.x + u.x * (d + reach), c.y + u.y * (d + reach));
-    // The CENTER anchor sits above the box centre by half the descent.
-    Point::from_xy(box_center.x, box_center.y - m.descent / 2.0)
+    // The CENTER anchor sits `middle` above the baseline, not at the box centre.
+    let baseline_below_center = (m.ascent - m.descent) / 2.0;
+    Point::from_xy(box_center.x, box_center.y + baseline_below_center - m.middle)
 }
 
 /// Measures label markup set in `style` (see the module docs for what the box spans).
@@ -234,7 +238,8 @@ fn layout(markup: &str, style: &TextStyle) -> Layout {
     let mut ctx = Ctx { glyphs: Vec::new(), weight: style.weight, min_size: size * 0.5 };
     let end = ctx.nodes(&parse(markup), 0.0, 0.0, size);
     let root = font(face_for(Role::Text, style.weight));
-    let mut m = TextMetrics { width: end, ascent: root.cap_height * size, descent: root.descent * size };
+    let cap = root.cap_height * size;
+    let mut m = TextMetrics { width: end, ascent: cap, descent: root.descent * size, middle: cap / 2.0 };
     if let Some([_, top, right, bottom]) = ink(&ctx.glyphs) {
         m.width = m.width.max(right);
         m.ascent = m.ascent.max(-top);
@@ -295,7 +300,9 @@ impl Ctx {
         let base_ink = ink(base_glyphs);
         // Italic correction: how far the last slanted glyph's ink overhangs its advance.
         let overhang = match (base_glyphs.last(), base_ink) {
-            (Some(last), Some(b)) if last.glyph.face.is_slanted() => (b[2] - after_base).clamp(0.0, 0.2 * size),
+            (Some(last), Some(b)) if last.glyph.face.is_slanted() => {
+                (b[2] - after_base).clamp(0.0, 0.2 * size)
+            }
             _ => 0.0,
         };
         let small = (size * 0.7).max(self.min_size);
@@ -329,7 +336,14 @@ impl Canvas {
     /// counter-clockwise on screen. A y-axis title reading bottom to top is
     /// `angle = π/2` (what CSS calls `rotate(-90deg)`). `anchor` refers to the unturned
     /// box; the returned and recorded box is the turned box's axis-aligned bounds.
-    pub fn text_rotated(&mut self, pos: Point, markup: &str, style: &TextStyle, anchor: Anchor, angle: f32) -> Rect {
+    pub fn text_rotated(
+        &mut self,
+        pos: Point,
+        markup: &str,
+        style: &TextStyle,
+        anchor: Anchor,
+        angle: f32,
+    ) -> Rect {
         let empty = Rect::from_xywh(pos.x, pos.y, 0.0, 0.0);
         if !pos.is_finite() || !angle.is_finite() {
             return empty;
@@ -414,7 +428,7 @@ mod tests {
         let mut c = Canvas::new(200.0, 100.0, 1.0, Color::WHITE).unwrap();
         let m = measure("Hello", &S);
         let r = c.text(Point::from_xy(100.0, 50.0), "Hello", &S, Anchor::CENTER);
-        assert!((r.center().x - 100.0).abs() < 1e-3 && (r.top + m.ascent / 2.0 - 50.0).abs() < 1e-3);
+        assert!((r.center().x - 100.0).abs() < 1e-3 && (r.top + m.ascent - m.middle - 50.0).abs() < 1e-3);
         // Centred labels with and without descenders share a baseline.
         let (a, p) = (measure("ambient", &S), measure("specular", &S));
         assert_eq!(a.ascent, p.ascent);
@@ -430,7 +444,13 @@ mod tests {
     fn rotated_box_is_turned() {
         let mut c = Canvas::new(100.0, 200.0, 1.0, Color::WHITE).unwrap();
         let m = measure("Intensity", &S);
-        let r = c.text_rotated(Point::from_xy(50.0, 100.0), "Intensity", &S, Anchor::CENTER, std::f32::consts::FRAC_PI_2);
+        let r = c.text_rotated(
+            Point::from_xy(50.0, 100.0),
+            "Intensity",
+            &S,
+            Anchor::CENTER,
+            std::f32::consts::FRAC_PI_2,
+        );
         assert!((r.height() - m.width).abs() < 1e-2 && (r.width() - m.height()).abs() < 1e-2, "{r:?}");
         // Ink lands inside the box.
         let px = c.pixmap();
@@ -440,7 +460,10 @@ mod tests {
             .collect::<Vec<_>>();
         assert!(!dark.is_empty());
         for (x, y) in dark {
-            assert!(r.outset(1.0).contains(Point::from_xy(x as f32 + 0.5, y as f32 + 0.5)), "{x},{y} outside {r:?}");
+            assert!(
+                r.outset(1.0).contains(Point::from_xy(x as f32 + 0.5, y as f32 + 0.5)),
+                "{x},{y} outside {r:?}"
+            );
         }
     }
 

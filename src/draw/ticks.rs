@@ -21,7 +21,7 @@ fn multiples(lo: f64, hi: f64, m: f64, k: i32) -> Vec<f64> {
     let step = m * 10f64.powi(k);
     let first = (lo / step - 1e-9).ceil() as i64;
     let last = (hi / step + 1e-9).floor() as i64;
-    if last < first || last - first > 10_000 {
+    if last.checked_sub(first).is_none_or(|n| !(0..=10_000).contains(&n)) {
         return Vec::new();
     }
     (first..=last)
@@ -58,11 +58,14 @@ fn best(lo: f64, hi: f64, target: usize, cands: &[(f64, i32)]) -> (Vec<f64>, f64
 /// About `target` evenly spaced "nice" values in `[min, max]`: multiples of 1, 2 or 5
 /// times a power of ten (e.g. `0..90`, 6 → 0, 20, 40, 60, 80).
 ///
-/// A reversed range is swapped; a non-finite range gives no ticks; an empty range
-/// (`min == max`) gives that one value.
+/// A reversed range is swapped; a non-finite range (or one whose width overflows)
+/// gives no ticks; an empty range (`min == max`) gives that one value.
 #[must_use]
 pub fn nice_ticks(min: f64, max: f64, target: usize) -> Ticks {
     let Some((lo, hi)) = ordered(min, max) else { return Ticks::default() };
+    if !(hi - lo).is_finite() {
+        return Ticks::default();
+    }
     if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
         return Ticks { major: vec![lo], minor: Vec::new(), step: 1.0 };
     }
@@ -104,7 +107,13 @@ pub fn log_ticks(min: f64, max: f64) -> Ticks {
     }
     let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
     let decades = (hi / lo).log10();
-    let every = if decades > 18.0 { (decades / 6.0).ceil() as i32 } else if decades > 9.0 { 2 + (decades > 14.0) as i32 } else { 1 };
+    let every = if decades > 18.0 {
+        (decades / 6.0).ceil() as i32
+    } else if decades > 9.0 {
+        2 + (decades > 14.0) as i32
+    } else {
+        1
+    };
     let few = decades < 3.0;
     let in_range = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
     let (mut major, mut minor) = (Vec::new(), Vec::new());
@@ -128,7 +137,8 @@ pub fn format_tick(v: f64, step: f64) -> String {
     if !v.is_finite() {
         return String::new();
     }
-    let decimals = if step.is_finite() && step > 0.0 { (-step.log10().floor()).clamp(0.0, 12.0) as usize } else { 6 };
+    let decimals =
+        if step.is_finite() && step > 0.0 { (-step.log10().floor()).clamp(0.0, 12.0) as usize } else { 6 };
     let mut s = format!("{v:.decimals$}");
     if s.contains('.') {
         s = s.trim_end_matches('0').trim_end_matches('.').to_string();
@@ -187,6 +197,10 @@ mod tests {
         assert!(nice_ticks(f64::NAN, 1.0, 6).major.is_empty());
         assert!(!nice_ticks(0.0, 1e300, usize::MAX).major.is_empty());
         assert!(!nice_ticks(0.0, 1.0, 0).major.is_empty());
+        assert!(nice_ticks(-1e308, 1e308, 5).major.is_empty());
+        assert!(degree_ticks(-1e300, 1e300, 5).major.is_empty());
+        assert!(degree_ticks(-1e18, 1e18, 5).major.len() <= 10_001);
+        assert!(log_ticks(5e-324, f64::MAX).major.len() < 100);
     }
 
     #[test]

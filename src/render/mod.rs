@@ -15,7 +15,7 @@ use crate::color::{Encoding, encode_rgb};
 use crate::error::Result;
 use crate::lighting::{Lighting, Rgb, Term, Terms, shade};
 use crate::scene::file::check_budget;
-use crate::scene::{Object, Scene, Shading};
+use crate::scene::{Antialias, Object, Scene, Shading};
 use crate::surface::{Hit, PolySphere, Ray, Surface};
 use rayon::prelude::*;
 use tiny_skia::{IntSize, Pixmap};
@@ -49,21 +49,53 @@ pub struct LinearImage {
     pub pixels: Vec<Rgb>,
 }
 
-/// Renders the scene's total colour.
+/// Renders the scene's total colour: through the fast f32 path ([`fast`]) when every object
+/// is an analytic sphere, else through the f64 path of this module.
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget, and
+/// [`crate::Error::Invalid`] for coverage antialiasing on a scene that is not made of
+/// analytic spheres seen orthographically.
 pub fn render(scene: &Scene) -> Result<Pixmap> {
-    Ok(render_layers(scene, &[Layer::Total])?.remove(0))
+    let s = scene.image;
+    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
+    if fast::supports(scene) {
+        return Ok(pixmap(fast::render_rgba(scene, fast::FastOptions::default()), s.width, s.height));
+    }
+    Ok(encode(&render_linear(scene, &[Layer::Total])?[0], s.encoding))
 }
 
-/// Renders several layers (the total and terms alone) in one pass over the pixels.
+/// Renders several layers (the total and terms alone). On the fast path each term is a
+/// render of the scene with every material reduced to that term ([`Material::only`]);
+/// otherwise all layers come from one pass of the f64 path.
+///
+/// [`Material::only`]: crate::lighting::Material::only
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+/// As [`render`].
 pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
+    if fast::supports(scene) {
+        return layers.iter().map(|&layer| render(&scene_for_layer(scene, layer))).collect();
+    }
     let images = render_linear(scene, layers)?;
     Ok(images.iter().map(|img| encode(img, scene.image.encoding)).collect())
+}
+
+/// The scene with every material reduced to one term (or unchanged for the total).
+#[must_use]
+pub fn scene_for_layer(scene: &Scene, layer: Layer) -> Scene {
+    let mut s = scene.clone();
+    if let Layer::Term(term) = layer {
+        for o in &mut s.objects {
+            o.material = o.material.only(term);
+        }
+    }
+    s
+}
+
+fn pixmap(data: Vec<u8>, width: u32, height: u32) -> Pixmap {
+    let size = IntSize::from_wh(width, height).expect("checked by the pixel budget");
+    Pixmap::from_vec(data, size).expect("size matches the data")
 }
 
 /// Renders layers to linear images (supersamples averaged, nothing clamped).
@@ -73,6 +105,13 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
     let s = scene.image;
     check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
+    if s.antialias == Antialias::Coverage {
+        return Err(crate::Error::Invalid {
+            file: "scene".into(),
+            key: "image.antialias".into(),
+            message: "\"coverage\" is for analytic spheres on the fast path".into(),
+        });
+    }
     let prepared = Prepared::new(scene);
     let rows: Vec<Vec<Rgb>> = (0..s.height).into_par_iter().map(|j| prepared.row(j, layers)).collect();
     let w = s.width as usize;
@@ -93,8 +132,7 @@ pub fn encode(img: &LinearImage, encoding: Encoding) -> Pixmap {
         let [r, g, b] = encode_rgb(c, encoding);
         data.extend_from_slice(&[r, g, b, 255]);
     }
-    let size = IntSize::from_wh(img.width, img.height).expect("checked by the pixel budget");
-    Pixmap::from_vec(data, size).expect("size matches the data")
+    pixmap(data, img.width, img.height)
 }
 
 /// Terms computed once per face or per vertex, before the pixel loop.
@@ -199,6 +237,9 @@ fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DV
     let n: glam::DVec3 = (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum();
     n.try_normalize().unwrap_or(poly.faces[p.face].normal)
 }
+
+pub mod coverage;
+pub mod fast;
 
 #[cfg(test)]
 mod tests;

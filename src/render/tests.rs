@@ -20,7 +20,7 @@ fn head_on_light() -> Light {
 
 fn scene_with(objects: Vec<Object>, lights: Vec<Light>, size: u32) -> Scene {
     Scene {
-        image: ImageSettings { width: size, height: size, samples: 1, encoding: Encoding::Srgb },
+        image: ImageSettings { width: size, height: size, ..ImageSettings::default() },
         objects,
         lights,
         ..Scene::default()
@@ -274,4 +274,108 @@ fn nearest_object_wins() {
         21,
     );
     assert_eq!(px(&render(&scene).unwrap(), 10, 10), [0, 0, 255]);
+}
+
+/// Scenes of analytic spheres with every light kind, for comparing the two paths.
+fn sphere_scenes() -> Vec<Scene> {
+    let m1 = Material {
+        k_a: Rgb::splat(0.1),
+        k_d: Rgb::new(0.7, 0.4, 0.2),
+        k_s: Rgb::splat(0.5),
+        alpha: 40.0,
+        ..Material::default()
+    };
+    let m2 = Material {
+        k_e: Rgb::new(0.0, 0.02, 0.0),
+        k_d: Rgb::splat(0.5),
+        k_s: Rgb::splat(0.8),
+        alpha: 500.0,
+        ..Material::default()
+    };
+    let lights = vec![
+        Light {
+            intensity: Rgb::splat(0.6),
+            emitter: Emitter::Directional { direction: DVec3::new(-1.0, -0.5, -1.0).normalize() },
+        },
+        Light {
+            intensity: Rgb::new(1.0, 0.8, 0.6),
+            emitter: Emitter::Point {
+                position: DVec3::new(2.0, 2.0, 3.0),
+                attenuation: Attenuation { a0: 1.0, a1: 0.1, a2: 0.05 },
+            },
+        },
+        Light {
+            intensity: Rgb::new(0.3, 0.5, 1.5),
+            emitter: Emitter::Spot {
+                position: DVec3::new(-1.0, 2.0, 4.0),
+                attenuation: Attenuation::default(),
+                cone: SpotCone::new(DVec3::new(0.2, -0.5, -1.0), 6.0, 0.5).unwrap(),
+            },
+        },
+    ];
+    let objects = vec![
+        sphere_object(DVec3::new(-0.4, 0.1, 0.0), 0.7, m1),
+        sphere_object(DVec3::new(0.6, -0.3, 0.5), 0.45, m2),
+    ];
+    let mut out = Vec::new();
+    for model in [SpecularModel::BlinnPhong, SpecularModel::Phong] {
+        for projection in
+            [Projection::Orthographic { view_height: 2.5 }, Projection::Perspective { fov_y: 0.5 }]
+        {
+            let mut s = scene_with(objects.clone(), lights.clone(), 120);
+            s.model = model;
+            s.ambient = Rgb::splat(0.3);
+            s.camera = Camera::look_at(DVec3::new(0.5, 1.0, 6.0), DVec3::ZERO, DVec3::Y, projection).unwrap();
+            out.push(s);
+        }
+    }
+    out
+}
+
+#[test]
+fn fast_path_agrees_with_the_f64_path() {
+    for (n, scene) in sphere_scenes().iter().enumerate() {
+        for samples in [1, 2] {
+            let mut scene = scene.clone();
+            scene.image.samples = samples;
+            assert!(fast::supports(&scene));
+            let fast = render(&scene).unwrap();
+            let exact = encode(&render_linear(&scene, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+            let diffs: Vec<u8> = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).collect();
+            let max = diffs.iter().max().copied().unwrap();
+            let differing = diffs.chunks(4).filter(|p| p.iter().any(|&d| d > 0)).count();
+            let share = differing as f64 / f64::from(120 * 120);
+            // Silhouette samples whose f32 and f64 discriminants disagree may flip.
+            let flips = diffs.chunks(4).filter(|p| p.iter().any(|&d| d > 1)).count();
+            assert!(max <= 1 || flips <= 3, "scene {n}, {samples} spp: max {max}, {flips} pixels > 1 level");
+            assert!(share < 0.01, "scene {n}, {samples} spp: {share} of pixels differ");
+        }
+    }
+}
+
+/// RMS difference in levels over the pixels where `a` or `b` differ from `bg` partially
+/// (the silhouette band of the 1-sample image and its neighbours).
+fn rms_levels(a: &Pixmap, b: &Pixmap) -> f64 {
+    let sum: f64 = a.data().iter().zip(b.data()).map(|(x, y)| f64::from(x.abs_diff(*y)).powi(2)).sum();
+    (sum / a.data().len() as f64).sqrt()
+}
+
+#[test]
+fn coverage_antialiasing_beats_supersampling_at_silhouettes() {
+    let mut scene = sphere_scenes().remove(0);
+    let mut dense = scene.clone();
+    dense.image.samples = 16;
+    let want = encode(&render_linear(&dense, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+    let error = |antialias, samples| {
+        let mut s = scene.clone();
+        s.image.antialias = antialias;
+        s.image.samples = samples;
+        rms_levels(&render(&s).unwrap(), &want)
+    };
+    let coverage = error(crate::scene::Antialias::Coverage, 1);
+    let one = error(crate::scene::Antialias::Supersample, 1);
+    let four = error(crate::scene::Antialias::Supersample, 2);
+    assert!(coverage < 0.5 * four && four < one, "RMS levels: coverage {coverage}, 2×2 {four}, 1 {one}");
+    scene.image.antialias = crate::scene::Antialias::Coverage;
+    assert!(render_linear(&scene, &[Layer::Total]).is_err(), "the f64 path refuses coverage");
 }

@@ -6,7 +6,7 @@
 //! Errors name the file, the key path (`light[2].direction`) and, for TOML and type errors,
 //! the line and column.
 
-use super::{ImageSettings, Object, Scene, Shading, default_camera};
+use super::{Antialias, ImageSettings, Object, Scene, Shading, default_camera};
 use crate::camera::{Camera, Projection};
 use crate::color::Encoding;
 use crate::error::{Error, Result};
@@ -110,6 +110,14 @@ struct ImageFile {
     height: Option<u32>,
     samples: Option<u32>,
     encoding: Option<EncodingName>,
+    antialias: Option<AntialiasName>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+enum AntialiasName {
+    Supersample,
+    Coverage,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -336,6 +344,16 @@ impl Validator<'_> {
         for (i, l) in f.light.into_iter().enumerate() {
             scene.lights.push(self.light(&format!("light[{i}]"), l)?);
         }
+        if scene.image.antialias == Antialias::Coverage {
+            let analytic = scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)));
+            let ortho = matches!(scene.camera.projection, Projection::Orthographic { .. });
+            if !analytic || !ortho {
+                return Err(self.invalid(
+                    "image.antialias",
+                    "\"coverage\" needs an orthographic camera and only analytic spheres (no tessellation, no heightfields)",
+                ));
+            }
+        }
         Ok(scene)
     }
 
@@ -360,7 +378,17 @@ impl Validator<'_> {
             EncodingName::Srgb => Encoding::Srgb,
             EncodingName::Linear => Encoding::Linear,
         };
-        Ok(ImageSettings { width, height, samples, encoding })
+        let antialias = match f.antialias.unwrap_or(AntialiasName::Supersample) {
+            AntialiasName::Supersample => Antialias::Supersample,
+            AntialiasName::Coverage if samples > 1 => {
+                return Err(self.invalid(
+                    "image.samples",
+                    "antialias = \"coverage\" takes one sample per pixel inside silhouettes; remove samples",
+                ));
+            }
+            AntialiasName::Coverage => Antialias::Coverage,
+        };
+        Ok(ImageSettings { width, height, samples, encoding, antialias })
     }
 
     fn side(&self, key: Key, v: u32) -> Result<u32> {

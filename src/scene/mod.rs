@@ -37,6 +37,19 @@ pub struct Object {
     pub shading: Shading,
 }
 
+/// How pixels that a silhouette crosses are antialiased.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Antialias {
+    /// n × n regular supersamples in every pixel (`samples`).
+    #[default]
+    Supersample,
+    /// One sample per pixel inside and outside the silhouettes; pixels a sphere's outline
+    /// crosses get its exact share of the pixel (the disc's area inside the square) and
+    /// its shading averaged over the sub-samples inside. Analytic spheres and an
+    /// orthographic camera only.
+    Coverage,
+}
+
 /// Output size, supersampling and encoding.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ImageSettings {
@@ -48,12 +61,20 @@ pub struct ImageSettings {
     pub samples: u32,
     /// sRGB or linear output.
     pub encoding: Encoding,
+    /// Supersampling or analytic coverage at silhouettes.
+    pub antialias: Antialias,
 }
 
 impl Default for ImageSettings {
-    /// 512 × 512, 1 sample, sRGB.
+    /// 512 × 512, 1 sample, sRGB, supersampling.
     fn default() -> Self {
-        ImageSettings { width: 512, height: 512, samples: 1, encoding: Encoding::Srgb }
+        ImageSettings {
+            width: 512,
+            height: 512,
+            samples: 1,
+            encoding: Encoding::Srgb,
+            antialias: Antialias::Supersample,
+        }
     }
 }
 

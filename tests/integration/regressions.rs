@@ -1,0 +1,1 @@
+//! Regression tests for what the fuzzers and property tests found.
