@@ -27,12 +27,14 @@
 //! - [`render`]: supersampled, parallel, per-pixel rendering to a pixmap.
 //! - [`scene`]: scene files (TOML), validated into domain types.
 //! - [`draw`]: text, shapes, plots and layout on tiny-skia.
+//! - [`figures`]: the lecture's figures and their registry.
 //! - [`output`]: PNG encoding and atomic writes.
 
 pub mod camera;
 pub mod color;
 pub mod draw;
 pub mod error;
+pub mod figures;
 pub mod lighting;
 pub mod limits;
 pub mod output;

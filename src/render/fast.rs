@@ -168,7 +168,8 @@ impl<'a> Plan<'a> {
         let w = s.width as usize;
         let n = s.samples;
         let mut acc = vec![0f32; 3 * w];
-        let mut touched = vec![false; w];
+        // The share of each pixel's samples that hit a sphere; the rest is background.
+        let mut covered = vec![0f32; w];
         let mut edges: Vec<u32> = Vec::new();
         let coverage = s.antialias == Antialias::Coverage;
         let weight = 1.0 / (n * n) as f32;
@@ -176,7 +177,7 @@ impl<'a> Plan<'a> {
             let v = 0.5 - (f64::from(j) + (f64::from(l) + 0.5) / f64::from(n)) / f64::from(s.height);
             for k in 0..n {
                 let u0 = (f64::from(k) + 0.5) / f64::from(n) / f64::from(s.width) - 0.5;
-                self.sample_row(u0, v, weight, &mut acc, &mut touched, coverage.then_some(&mut edges));
+                self.sample_row(u0, v, weight, &mut acc, &mut covered, coverage.then_some(&mut edges));
             }
         }
         if coverage {
@@ -186,10 +187,10 @@ impl<'a> Plan<'a> {
                 let c = self.edge_pixel(i, j);
                 acc[3 * i as usize..3 * i as usize + 3]
                     .copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32]);
-                touched[i as usize] = true;
+                covered[i as usize] = 1.0;
             }
         }
-        self.encode_row(&acc, &touched, out);
+        self.encode_row(&acc, &covered, out);
     }
 
     /// Adds one sample per pixel of the row (image-plane u of pixel 0's sample is `u0`).
@@ -199,7 +200,7 @@ impl<'a> Plan<'a> {
         v: f64,
         weight: f32,
         acc: &mut [f32],
-        touched: &mut [bool],
+        covered: &mut [f32],
         mut edges: Option<&mut Vec<u32>>,
     ) {
         let w = self.scene.image.width as usize;
@@ -213,14 +214,15 @@ impl<'a> Plan<'a> {
             let x = f32x8::new(std::array::from_fn(|k| (x0 + (i + k) as f64 * self.step[0]) as f32));
             let block =
                 self.block(x, x0 + i as f64 * self.step[0], y, edges.as_deref_mut().map(|e| (e, i as u32)));
-            if let Some(colour) = block {
+            if let Some((colour, hit)) = block {
                 let [r, g, b] = colour.map(|c| (c * f32x8::splat(weight)).to_array());
+                let cover = hit.select(f32x8::splat(weight), f32x8::ZERO).to_array();
                 for k in 0..lanes {
                     let p = 3 * (i + k);
                     acc[p] += r[k];
                     acc[p + 1] += g[k];
                     acc[p + 2] += b[k];
-                    touched[i + k] = true;
+                    covered[i + k] += cover[k];
                 }
             }
             i += 8;
@@ -250,7 +252,8 @@ impl<'a> Plan<'a> {
         (to_px(lo).floor() as usize, (to_px(hi).ceil() as usize).min(w))
     }
 
-    /// The colour of 8 samples at image-plane x (lanes) and y, or `None` if all miss.
+    /// The colour of 8 samples at image-plane x (lanes) and y and the mask of lanes that hit
+    /// (missed lanes are 0), or `None` if all miss.
     /// In coverage mode, lanes near a silhouette are listed in `edges` instead.
     fn block(
         &self,
@@ -258,9 +261,9 @@ impl<'a> Plan<'a> {
         x_first: f64,
         y: f64,
         mut edges: Option<(&mut Vec<u32>, u32)>,
-    ) -> Option<[f32x8; 3]> {
+    ) -> Option<([f32x8; 3], f32x8)> {
         let mut best = f32x8::splat(f32::INFINITY);
-        let mut colour = self.background.map(f32x8::splat);
+        let mut colour = [f32x8::ZERO; 3];
         let mut any = false;
         let half_diag = 0.5 * (self.step[0].hypot(self.step[1]));
         for s in &self.spheres {
@@ -290,7 +293,7 @@ impl<'a> Plan<'a> {
             }
             best = mask.select(hit.depth, best);
         }
-        any.then_some(colour)
+        any.then_some((colour, best.simd_lt(f32x8::splat(f32::INFINITY))))
     }
 
     /// The model's total at 8 points of one sphere.
@@ -431,17 +434,19 @@ impl<'a> Plan<'a> {
         Some(shade(s.center + offset, N.normalize(), -cam.forward, &s.material, lighting).total())
     }
 
-    /// Clamps and encodes a row; untouched pixels are the background.
-    fn encode_row(&self, acc: &[f32], touched: &[bool], out: &mut [u8]) {
+    /// Adds the background's share, clamps and encodes a row; pixels no sample hit are the
+    /// background's bytes exactly.
+    fn encode_row(&self, acc: &[f32], covered: &[f32], out: &mut [u8]) {
         let encoding = self.scene.image.encoding;
         let lut = (self.options.encode == EncodeMethod::Lut && encoding == Encoding::Srgb).then(srgb_lut);
         for (i, px) in out.chunks_exact_mut(4).enumerate() {
-            if !touched[i] {
+            if covered[i] == 0.0 {
                 px.copy_from_slice(&self.background_bytes);
                 continue;
             }
+            let rest = (1.0 - covered[i]).max(0.0);
             for ch in 0..3 {
-                let x = acc[3 * i + ch];
+                let x = acc[3 * i + ch] + rest * self.background[ch];
                 px[ch] = match lut {
                     Some(t) => t.encode(x),
                     None => encode_channel(f64::from(x), encoding),

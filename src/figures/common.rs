@@ -1,0 +1,217 @@
+//! What the figures share: one palette (so N, L, R, V and H have the same colour in every
+//! diagram), text styles, and helpers that place rendered panels on a canvas.
+
+use super::{Figure, Lang, Options, Tr};
+use crate::draw::{Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, TextStyle, caption_height};
+use crate::error::{Error, Result};
+use crate::lighting::{Emitter, Light, Material, Rgb};
+use crate::render::{Layer, render, render_layers};
+use crate::scene::{Object, Scene, Shading};
+use crate::surface::{Sphere, Surface};
+use glam::DVec3;
+
+/// An opaque colour from 8-bit sRGB.
+#[must_use]
+pub const fn rgb(r: u8, g: u8, b: u8) -> Color {
+    let (r, g, b) = (r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0);
+    // SAFETY: every component is a u8 divided by 255, so in 0..=1.
+    unsafe { Color::from_rgba_unchecked(r, g, b, 1.0) }
+}
+
+/// Body text and lines.
+pub const INK: Color = rgb(34, 34, 34);
+/// Secondary text, grid lines.
+pub const GREY: Color = rgb(110, 110, 110);
+/// Figure background.
+pub const PAPER: Color = rgb(255, 255, 255);
+/// The normal N.
+pub const COLOR_N: Color = rgb(34, 34, 34);
+/// The light vector L and light rays.
+pub const COLOR_L: Color = rgb(214, 120, 0);
+/// The reflection vector R.
+pub const COLOR_R: Color = rgb(31, 119, 180);
+/// The view vector V.
+pub const COLOR_V: Color = rgb(44, 160, 44);
+/// The halfway vector H.
+pub const COLOR_H: Color = rgb(148, 103, 189);
+/// A qualitative palette for curves (matplotlib's tab10).
+pub const SERIES: [Color; 8] = [
+    rgb(31, 119, 180),
+    rgb(255, 127, 14),
+    rgb(44, 160, 44),
+    rgb(214, 39, 40),
+    rgb(148, 103, 189),
+    rgb(140, 86, 75),
+    rgb(227, 119, 194),
+    rgb(127, 127, 127),
+];
+
+/// Panel titles.
+#[must_use]
+pub fn title_style() -> TextStyle {
+    TextStyle::new(15.0).with_color(INK)
+}
+
+/// Labels of vectors, axes, legends.
+#[must_use]
+pub fn label_style() -> TextStyle {
+    TextStyle::new(14.0).with_color(INK)
+}
+
+/// Small notes.
+#[must_use]
+pub fn note_style() -> TextStyle {
+    TextStyle::new(12.0).with_color(GREY)
+}
+
+/// "+" and "=" between panels.
+#[must_use]
+pub fn operator_style() -> TextStyle {
+    TextStyle::new(30.0).with_color(INK)
+}
+
+/// A white canvas of `width × height` logical units at the options' scale.
+///
+/// # Errors
+/// [`Error::TooLarge`] when the scale makes it too large to allocate.
+pub fn canvas(width: f32, height: f32, options: &Options) -> Result<Canvas> {
+    Canvas::new(width, height, options.scale, PAPER).ok_or_else(|| too_large(width, height, options.scale))
+}
+
+fn too_large(width: f32, height: f32, scale: f32) -> Error {
+    Error::TooLarge {
+        what: "figure".into(),
+        width: (width * scale) as u64,
+        height: (height * scale) as u64,
+        samples: 1,
+        max_pixels: crate::limits::MAX_PIXELS,
+        max_samples: u64::from(crate::limits::MAX_SAMPLES),
+    }
+}
+
+/// The device-pixel size of a logical rectangle.
+#[must_use]
+pub fn device_size(rect: Rect, options: &Options) -> (u32, u32) {
+    let px = |v: f32| ((v * options.scale).round() as u32).max(1);
+    (px(rect.width()), px(rect.height()))
+}
+
+/// Renders `scene` at the device size of `rect` with n × n samples and draws it there.
+///
+/// # Errors
+/// As [`render`].
+pub fn draw_render(
+    canvas: &mut Canvas,
+    scene: &Scene,
+    rect: Rect,
+    samples: u32,
+    options: &Options,
+) -> Result<()> {
+    let image = render(&sized(scene, rect, samples, options))?;
+    canvas.draw_image(&image, rect);
+    Ok(())
+}
+
+/// Renders one layer of `scene` for each rectangle (the total or one term alone) and draws
+/// them; all through [`render_layers`], the same shader as `phongfig render --terms`.
+///
+/// # Errors
+/// As [`render`].
+pub fn draw_layers(
+    canvas: &mut Canvas,
+    scene: &Scene,
+    panels: &[(Layer, Rect)],
+    samples: u32,
+    options: &Options,
+) -> Result<()> {
+    for &(layer, rect) in panels {
+        let images = render_layers(&sized(scene, rect, samples, options), &[layer])?;
+        canvas.draw_image(&images[0], rect);
+    }
+    Ok(())
+}
+
+/// `scene` with its image size set to `rect` in device pixels.
+#[must_use]
+pub fn sized(scene: &Scene, rect: Rect, samples: u32, options: &Options) -> Scene {
+    let (width, height) = device_size(rect, options);
+    let mut s = scene.clone();
+    s.image.width = width;
+    s.image.height = height;
+    s.image.samples = samples;
+    s
+}
+
+/// An analytic sphere object.
+#[must_use]
+pub fn sphere(center: DVec3, radius: f64, material: Material) -> Object {
+    Object { surface: Surface::Sphere(Sphere { center, radius }), material, shading: Shading::Phong }
+}
+
+/// A directional light travelling along `direction`.
+#[must_use]
+pub fn directional(direction: DVec3, intensity: f64) -> Light {
+    Light {
+        intensity: Rgb::splat(intensity),
+        emitter: Emitter::Directional { direction: direction.normalize() },
+    }
+}
+
+/// "Figure N. caption" in the figure's language.
+#[must_use]
+pub fn caption_text(figure: &Figure, lang: Lang) -> String {
+    let word = match lang {
+        Lang::En => "Figure",
+        Lang::Ru => "Рис.",
+    };
+    let mut text = format!("{word} {}. {}", figure.number, figure.caption.get(lang));
+    if let Some(note) = figure.not_computed {
+        text.push_str(" — ");
+        text.push_str(note.get(lang));
+    }
+    text
+}
+
+/// The built figure with its caption in a strip below.
+///
+/// # Errors
+/// [`Error::TooLarge`] when the grown canvas cannot be allocated.
+pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Result<Pixmap> {
+    let style = TextStyle::new(13.0).with_color(INK);
+    let text = caption_text(figure, options.lang);
+    let margin = 12.0;
+    let width = content.width();
+    let strip = caption_height(&text, &style, width - 2.0 * margin) + margin;
+    let mut out = canvas(width, content.height() + strip, options)?;
+    let top = content.height();
+    out.draw_image(content.pixmap(), Rect::from_xywh(0.0, 0.0, width, top));
+    out.caption(
+        Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin),
+        &text,
+        &style,
+        HAlign::Left,
+    );
+    Ok(out.into_pixmap())
+}
+
+/// A panel title in the options' language, centred in `rect`.
+pub fn panel_title(canvas: &mut Canvas, rect: Rect, title: Tr, options: &Options) {
+    canvas.text(rect.center(), title.get(options.lang), &title_style(), crate::draw::Anchor::CENTER);
+}
+
+/// A one-line legend centred in `rect`: a line sample and a label per entry, for a legend
+/// that several panels share.
+pub fn legend_strip(canvas: &mut Canvas, rect: Rect, entries: &[(String, Stroke)]) {
+    let style = label_style();
+    let (sample, gap, spacing) = (26.0, 6.0, 22.0);
+    let widths: Vec<f32> = entries.iter().map(|(l, _)| crate::draw::measure(l, &style).width).collect();
+    let total: f32 =
+        widths.iter().map(|w| sample + gap + w).sum::<f32>() + spacing * (entries.len().max(1) - 1) as f32;
+    let mut x = rect.center().x - total / 2.0;
+    let y = rect.center().y;
+    for ((label, stroke), w) in entries.iter().zip(widths) {
+        canvas.line(Point::from_xy(x, y), Point::from_xy(x + sample, y), stroke);
+        canvas.text(Point::from_xy(x + sample + gap, y), label, &style, Anchor::MIDDLE_LEFT);
+        x += sample + gap + w + spacing;
+    }
+}

@@ -1,0 +1,119 @@
+//! The lecture's figures, one module each, and the registry that lists them.
+//!
+//! A figure's module says what the figure shows: which scene is rendered (through the same
+//! [`crate::render`] path as `phongfig render`), which vectors and curves are drawn, and its
+//! labels in English and Russian. [`common`] holds the shared palette, text styles and
+//! helpers that put rendered panels onto a [`Canvas`].
+
+pub mod common;
+mod fig04_angular_falloff;
+mod fig10_reflection_terms;
+mod fig11_terms_no_ambient;
+
+use crate::draw::{Canvas, Pixmap};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+
+/// Language of a figure's text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Lang {
+    /// English (the default).
+    #[default]
+    En,
+    /// Russian, the lecture's language.
+    Ru,
+}
+
+/// A string in both languages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tr {
+    /// English.
+    pub en: &'static str,
+    /// Russian.
+    pub ru: &'static str,
+}
+
+impl Tr {
+    /// The text in `lang`.
+    #[must_use]
+    pub fn get(&self, lang: Lang) -> &'static str {
+        match lang {
+            Lang::En => self.en,
+            Lang::Ru => self.ru,
+        }
+    }
+}
+
+/// Shorthand for a [`Tr`].
+#[must_use]
+pub const fn tr(en: &'static str, ru: &'static str) -> Tr {
+    Tr { en, ru }
+}
+
+/// How to build a figure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Text language.
+    pub lang: Lang,
+    /// Device pixels per logical unit (2 for HiDPI or print).
+    pub scale: f32,
+    /// Add the lecture's caption ("Figure N. …") in a strip below the figure.
+    pub caption: bool,
+}
+
+impl Default for Options {
+    /// English, scale 1, no caption.
+    fn default() -> Self {
+        Options { lang: Lang::En, scale: 1.0, caption: false }
+    }
+}
+
+/// One lecture figure.
+pub struct Figure {
+    /// File stem, e.g. `fig04-angular-falloff`.
+    pub id: &'static str,
+    /// The lecture's figure number.
+    pub number: u32,
+    /// The lecture's caption (its Russian text, and an English translation).
+    pub caption: Tr,
+    /// What of the lecture's figure cannot be computed, if anything.
+    pub not_computed: Option<Tr>,
+    /// Draws the figure (without the caption strip).
+    pub build: fn(&Options) -> Result<Canvas>,
+}
+
+impl Figure {
+    /// The figure as an image, with the caption strip when asked.
+    ///
+    /// # Errors
+    /// Whatever rendering its panels returns (the pixel budget at huge scales).
+    pub fn render(&self, options: &Options) -> Result<Pixmap> {
+        let canvas = (self.build)(options)?;
+        if options.caption { common::with_caption(canvas, self, options) } else { Ok(canvas.into_pixmap()) }
+    }
+}
+
+static REGISTRY: &[Figure] =
+    &[fig04_angular_falloff::FIGURE, fig10_reflection_terms::FIGURE, fig11_terms_no_ambient::FIGURE];
+
+/// Every figure, in the lecture's order.
+#[must_use]
+pub fn registry() -> &'static [Figure] {
+    REGISTRY
+}
+
+/// The figure with this id.
+///
+/// # Errors
+/// [`Error::UnknownFigure`] for an id the registry does not have.
+pub fn find(id: &str) -> Result<&'static Figure> {
+    REGISTRY.iter().find(|f| f.id == id).ok_or_else(|| Error::UnknownFigure(id.to_owned()))
+}
+
+/// Renders figures in parallel, in the order given.
+///
+/// # Errors
+/// The first figure's error, if any fails.
+pub fn render_all(figures: &[&Figure], options: &Options) -> Result<Vec<Pixmap>> {
+    figures.par_iter().map(|f| f.render(options)).collect()
+}
