@@ -20,6 +20,7 @@
 //! ```
 //!
 //! # Modules
+//! - [`bench`]: speed against error of every way of computing an image.
 //! - [`lighting`]: the model as pure math (materials, lights, terms, `shade`).
 //! - [`color`]: clamping and sRGB encoding.
 //! - [`surface`]: analytic sphere, polygonal sphere, heightfield.
@@ -30,6 +31,7 @@
 //! - [`figures`]: the lecture's figures and their registry.
 //! - [`output`]: PNG encoding and atomic writes.
 
+pub mod bench;
 pub mod camera;
 pub mod color;
 pub mod draw;

@@ -1,6 +1,7 @@
 //! The `phongfig` command line: parse, call the library, print `error: …`, exit non-zero.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use phongfig::bench;
 use phongfig::figures::{self, Lang};
 use phongfig::lighting::{SpecularModel, Term};
 use phongfig::render::{Layer, render_layers};
@@ -32,6 +33,28 @@ enum Command {
     /// files are written only once every figure has been built, each to a temporary file
     /// that is then renamed: a failed run leaves the previous figures as they were.
     Figures(FiguresArgs),
+    /// Measure speed against error of every way of computing an image.
+    ///
+    /// Times each variant (median of several runs, whole image including 8-bit encoding)
+    /// and compares it with an f64 reference supersampled 16 × 16 with exact silhouette
+    /// coverage: f32 vs f64, pow and sRGB methods, supersampling vs analytic coverage,
+    /// Phong vs Blinn-Phong, flat / Gouraud / Phong polygonal spheres; then the wall time
+    /// and peak memory of `phongfig figures`. Prints a Markdown table and writes a
+    /// speed-against-error plot.
+    Bench(BenchArgs),
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// A small version that runs in seconds (256² images, 8 × 8 reference).
+    #[arg(long)]
+    quick: bool,
+    /// Where the speed-against-error plot goes.
+    #[arg(long, default_value = "figures/speed-vs-error.png")]
+    plot: PathBuf,
+    /// Runs of `phongfig figures` to time (the median is reported; 0 skips it).
+    #[arg(long, default_value_t = 5)]
+    figure_runs: usize,
 }
 
 #[derive(clap::Args)]
@@ -54,6 +77,9 @@ struct FiguresArgs {
     /// List the figures (id, number, caption, what cannot be computed) and exit.
     #[arg(long)]
     list: bool,
+    /// Print the wall time and peak memory (VmHWM) to standard error at the end.
+    #[arg(long)]
+    stats: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -107,6 +133,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => run_render(&args),
         Command::Figures(args) => run_figures(&args),
+        Command::Bench(args) => run_bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -158,6 +185,7 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
 }
 
 fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
+    let start = std::time::Instant::now();
     if args.list {
         for f in figures::registry() {
             let status = match f.not_computed {
@@ -196,7 +224,91 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
     for (path, _) in &encoded {
         println!("{}", path.display());
     }
+    if args.stats {
+        let peak = peak_memory_kib().map_or("unknown".into(), |k| format!("{:.1} MiB", k as f64 / 1024.0));
+        eprintln!(
+            "stats: {} files, wall {:.4} s, peak memory {peak}",
+            encoded.len(),
+            start.elapsed().as_secs_f64()
+        );
+    }
     Ok(())
+}
+
+/// This process's peak resident memory (VmHWM), in KiB, where /proc has it.
+fn peak_memory_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    let options = if args.quick { bench::BenchOptions::quick() } else { bench::BenchOptions::full() };
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| {
+            c.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let threads = rayon::current_num_threads();
+    let machine = format!("{cpu}, {threads} threads");
+    let figures = if args.figure_runs > 0 { Some(time_figures(args.figure_runs)?) } else { None };
+    let (rows, self_error) = bench::run(&options, |what| eprintln!("bench: {what}"))?;
+    println!(
+        "Machine: {machine}. Sphere scene {0}×{0}, reference {1}×{1} samples per pixel with exact silhouette coverage.",
+        options.size, options.reference_samples
+    );
+    println!(
+        "Reference self-check: it differs from a {0}×{0}-sample reference by at most {self_error:.3} levels (before rounding).\n",
+        options.reference_samples * 3 / 2
+    );
+    print!("{}", bench::table(&rows));
+    if let Some((wall, peak)) = figures {
+        println!(
+            "\n`phongfig figures` (all figures, English): median wall {wall:.3} s, median peak memory {peak:.1} MiB over {} runs.",
+            args.figure_runs
+        );
+    }
+    let title = format!("Speed against error — {machine}{}", if args.quick { " (quick)" } else { "" });
+    let plot = bench::plot(&rows, &title)?;
+    if let Some(dir) = args.plot.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_owned(), source })?;
+    }
+    output::save_png(&plot, &args.plot)?;
+    eprintln!("bench: plot written to {}", args.plot.display());
+    Ok(())
+}
+
+/// Median wall time (s) and peak memory (MiB) of `phongfig figures` in fresh processes.
+fn time_figures(runs: usize) -> Result<(f64, f64), Error> {
+    let exe = std::env::current_exe().map_err(|source| Error::Io { path: "phongfig".into(), source })?;
+    let dir = std::env::temp_dir().join(format!("phongfig-bench-{}", std::process::id()));
+    let (mut walls, mut peaks) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        eprintln!("bench: phongfig figures");
+        let t = std::time::Instant::now();
+        let out = std::process::Command::new(&exe)
+            .args(["figures", "--stats", "--out"])
+            .arg(&dir)
+            .output()
+            .map_err(|source| Error::Io { path: exe.clone(), source })?;
+        walls.push(t.elapsed().as_secs_f64());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let peak = stderr
+            .split("peak memory ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse::<f64>().ok());
+        peaks.push(peak.unwrap_or(f64::NAN));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Ok((median(walls), median(peaks)))
 }
 
 /// OUT.png → OUT.<name>.png.

@@ -1,0 +1,509 @@
+//! Speed against error: every way of computing an image, timed and compared with a
+//! reference, on the same scenes (`phongfig bench`).
+//!
+//! # The reference
+//! The f64 model ([`crate::lighting::shade`]) at 16 × 16 regular samples per pixel, and at
+//! the silhouette the disc's exact share of the pixel ([`coverage::disc_rect_area`]) times
+//! the mean of the samples that fall inside it. Regular samples alone would misjudge
+//! coverage by up to 1/32 of a pixel where the outline runs along a sample row (8 levels);
+//! the exact area removes that. Its own error is measured, not assumed: [`run`] renders it
+//! again at 24 × 24 and reports the largest difference, in fractions of a level, before
+//! rounding.
+//!
+//! # Errors
+//! In 8-bit output levels after encoding: the largest channel difference, the RMS over all
+//! channels, and the share of pixels with any channel different.
+//!
+//! # Speed
+//! Wall time of the whole image including encoding to 8 bits (not PNG compression), the
+//! median of several runs, as Mpix/s on this machine's cores.
+
+use crate::camera::Projection;
+use crate::color::{Encoding, encode_rgb};
+use crate::error::Result;
+use crate::lighting::{Lighting, Rgb, SpecularModel, shade};
+use crate::render::coverage::disc_rect_area;
+use crate::render::fast::{self, EncodeMethod, FastOptions, PowMethod};
+use crate::render::{Layer, LinearImage, encode, render, render_linear};
+use crate::scene::{Antialias, LoadOptions, Object, Scene, Shading};
+use crate::surface::{PolySphere, Sphere, Surface};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// The benchmark scene: the shipped `scenes/sphere.toml` (one analytic sphere, one point
+/// light, Blinn-Phong), at 1 sample per pixel.
+pub const SPHERE_SCENE: &str = include_str!("../scenes/sphere.toml");
+
+/// The numeric variants' group (errors over the pixels no silhouette crosses).
+pub const NUMERIC: &str = "numeric (interior pixels)";
+
+/// How much to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BenchOptions {
+    /// Image side of the sphere scene (1024 in the full run).
+    pub size: u32,
+    /// Image side of the polygonal-sphere runs (slower: the f64 path).
+    pub poly_size: u32,
+    /// Timed runs per variant (the median is reported).
+    pub runs: usize,
+    /// Samples per pixel side of the reference.
+    pub reference_samples: u32,
+    /// Tessellations (segments; rings are half) for the polygonal group.
+    pub segments: &'static [usize],
+}
+
+impl BenchOptions {
+    /// The full benchmark: 1024², 5 runs, 16 × 16 reference, 8 … 256 segments.
+    #[must_use]
+    pub fn full() -> BenchOptions {
+        BenchOptions {
+            size: 1024,
+            poly_size: 384,
+            runs: 5,
+            reference_samples: 16,
+            segments: &[8, 16, 32, 64, 128, 256],
+        }
+    }
+
+    /// A small version (seconds): 256², 3 runs, 8 × 8 reference.
+    #[must_use]
+    pub fn quick() -> BenchOptions {
+        BenchOptions { size: 256, poly_size: 128, runs: 3, reference_samples: 8, segments: &[8, 32, 128] }
+    }
+}
+
+/// Error of an image against another, in 8-bit levels.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Error8 {
+    /// Largest channel difference.
+    pub max: u8,
+    /// RMS over all channels.
+    pub rms: f64,
+    /// Share of pixels with any channel different.
+    pub differing: f64,
+}
+
+/// One line of the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The group: what is being compared.
+    pub group: &'static str,
+    /// The variant.
+    pub variant: String,
+    /// Megapixels per second (None where not timed).
+    pub mpix_s: Option<f64>,
+    /// Error against the converged reference (over the group's pixels).
+    pub error: Error8,
+    /// Error against the f64 path at the same samples, for numeric variants.
+    pub numeric: Option<Error8>,
+}
+
+/// Compares two RGBA8 buffers, optionally only where `mask` is true.
+#[must_use]
+pub fn error8(a: &[u8], b: &[u8], mask: Option<&[bool]>) -> Error8 {
+    let (mut max, mut sum, mut n, mut differing, mut pixels) = (0u8, 0.0f64, 0usize, 0usize, 0usize);
+    for (k, (pa, pb)) in a.chunks_exact(4).zip(b.chunks_exact(4)).enumerate() {
+        if mask.is_some_and(|m| !m[k]) {
+            continue;
+        }
+        pixels += 1;
+        let mut any = false;
+        for c in 0..3 {
+            let d = pa[c].abs_diff(pb[c]);
+            max = max.max(d);
+            sum += f64::from(d) * f64::from(d);
+            n += 1;
+            any |= d != 0;
+        }
+        differing += usize::from(any);
+    }
+    Error8 {
+        max,
+        rms: if n == 0 { 0.0 } else { (sum / n as f64).sqrt() },
+        differing: if pixels == 0 { 0.0 } else { differing as f64 / pixels as f64 },
+    }
+}
+
+/// The benchmark sphere scene at `size`², 1 sample.
+///
+/// # Errors
+/// Never for the shipped scene; parsing errors otherwise.
+pub fn sphere_scene(size: u32) -> Result<Scene> {
+    let mut s = Scene::from_toml(SPHERE_SCENE, "scenes/sphere.toml", &LoadOptions::default())?;
+    s.image.width = size;
+    s.image.height = size;
+    s.image.samples = 1;
+    Ok(s)
+}
+
+/// Median wall time in seconds of `runs` calls of `f`, and the last result.
+fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut times = Vec::with_capacity(runs);
+    let mut last = None;
+    for _ in 0..runs.max(1) {
+        let t = Instant::now();
+        last = Some(f());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], last.expect("at least one run"))
+}
+
+fn mpix(scene: &Scene, seconds: f64) -> f64 {
+    f64::from(scene.image.width) * f64::from(scene.image.height) / seconds / 1e6
+}
+
+/// The reference image of a scene whose objects are analytic spheres seen orthographically:
+/// n × n f64 samples per pixel, exact disc coverage at silhouettes. Linear RGB.
+///
+/// # Panics
+/// If the scene is not analytic spheres under an orthographic camera (the bench's own
+/// scenes are).
+#[must_use]
+pub fn reference(scene: &Scene, n: u32) -> LinearImage {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let Projection::Orthographic { view_height } = scene.camera.projection else {
+        panic!("orthographic only")
+    };
+    let px = view_height / f64::from(h);
+    let spheres: Vec<(Sphere, &Object)> = scene
+        .objects
+        .iter()
+        .map(|o| match o.surface {
+            Surface::Sphere(s) => (s, o),
+            _ => panic!("analytic spheres only"),
+        })
+        .collect();
+    assert!(spheres.len() == 1, "one sphere: coverage compositing is exact only then");
+    let (sphere, object) = spheres[0];
+    let cam = scene.camera;
+    let rel = sphere.center - cam.eye;
+    // The disc in pixel units, y down.
+    let (cx, cy, r) = (
+        rel.dot(cam.right) / px + 0.5 * f64::from(w),
+        0.5 * f64::from(h) - rel.dot(cam.up) / px,
+        sphere.radius / px,
+    );
+    let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+    let aspect = f64::from(w) / f64::from(h);
+    let rows: Vec<Vec<Rgb>> = (0..h)
+        .into_par_iter()
+        .map(|j| {
+            (0..w)
+                .map(|i| {
+                    let cov = disc_rect_area(
+                        cx,
+                        cy,
+                        r,
+                        f64::from(i),
+                        f64::from(i + 1),
+                        f64::from(j),
+                        f64::from(j + 1),
+                    );
+                    if cov <= 0.0 {
+                        return scene.background;
+                    }
+                    let (mut sum, mut count) = (Rgb::ZERO, 0u32);
+                    // Silhouette pixels get 4n × 4n samples: the shading changes fastest there.
+                    let n = if cov < 1.0 { 4 * n } else { n };
+                    for l in 0..n {
+                        for k in 0..n {
+                            let (u, v) = crate::camera::sample_uv(i, j, k, l, n, w, h);
+                            let ray = cam.ray(u, v, aspect);
+                            if let Some(hit) = sphere.intersect(&ray) {
+                                let view = cam.view_vector(hit.point);
+                                sum +=
+                                    shade(hit.point, hit.normal, view, &object.material, &lighting).total();
+                                count += 1;
+                            }
+                        }
+                    }
+                    if count == 0 {
+                        // A sliver between samples: shade the disc point nearest the centre.
+                        let (dx, dy) = (f64::from(i) + 0.5 - cx, f64::from(j) + 0.5 - cy);
+                        let k = r * (1.0 - 1e-9) / dx.hypot(dy);
+                        let (u, v) = ((cx + dx * k) / f64::from(w) - 0.5, 0.5 - (cy + dy * k) / f64::from(h));
+                        if let Some(hit) = sphere.intersect(&cam.ray(u, v, aspect)) {
+                            sum = shade(
+                                hit.point,
+                                hit.normal,
+                                cam.view_vector(hit.point),
+                                &object.material,
+                                &lighting,
+                            )
+                            .total();
+                            count = 1;
+                        }
+                    }
+                    let mean = if count == 0 { scene.background } else { sum / f64::from(count) };
+                    cov * mean + (1.0 - cov) * scene.background
+                })
+                .collect()
+        })
+        .collect();
+    LinearImage { width: w, height: h, pixels: rows.into_iter().flatten().collect() }
+}
+
+/// Pixels that a silhouette crosses (0 < coverage < 1) in the reference's terms.
+#[must_use]
+pub fn edge_mask(scene: &Scene) -> Vec<bool> {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let Projection::Orthographic { view_height } = scene.camera.projection else {
+        return vec![false; (w * h) as usize];
+    };
+    let px = view_height / f64::from(h);
+    let mut mask = vec![false; (w * h) as usize];
+    for o in &scene.objects {
+        let Surface::Sphere(s) = o.surface else { continue };
+        let rel = s.center - scene.camera.eye;
+        let (cx, cy, r) = (
+            rel.dot(scene.camera.right) / px + 0.5 * f64::from(w),
+            0.5 * f64::from(h) - rel.dot(scene.camera.up) / px,
+            s.radius / px,
+        );
+        for j in 0..h {
+            for i in 0..w {
+                let c =
+                    disc_rect_area(cx, cy, r, f64::from(i), f64::from(i + 1), f64::from(j), f64::from(j + 1));
+                if c > 0.0 && c < 1.0 {
+                    mask[(j * w + i) as usize] = true;
+                }
+            }
+        }
+    }
+    mask
+}
+
+/// The largest difference between two linear images after the sRGB curve, in fractional
+/// levels (before rounding): the reference's own error.
+#[must_use]
+pub fn max_level_difference(a: &LinearImage, b: &LinearImage) -> f64 {
+    let level = |x: f64| 255.0 * crate::color::srgb_oetf(crate::color::clamp_unit(x));
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(p, q)| (0..3).map(|c| (level(p[c]) - level(q[c])).abs()).fold(0.0, f64::max))
+        .fold(0.0, f64::max)
+}
+
+fn rgba(img: &LinearImage) -> Vec<u8> {
+    img.pixels.iter().flat_map(|&c| encode_rgb(c, Encoding::Srgb).into_iter().chain([255])).collect()
+}
+
+/// Runs every group and returns the table; `progress` is told what runs.
+///
+/// # Errors
+/// Only if a scene fails to build (it does not for the bench's own scenes).
+pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Vec<Row>, f64)> {
+    let mut rows = Vec::new();
+    let scene = sphere_scene(options.size)?;
+    progress("reference");
+    let n = options.reference_samples;
+    let reference_img = reference(&scene, n);
+    let check = reference(&scene, n + n / 2);
+    let self_error = max_level_difference(&reference_img, &check);
+    let reference_bytes = rgba(&reference_img);
+    let edges = edge_mask(&scene);
+    let interior: Vec<bool> = edges.iter().map(|e| !e).collect();
+
+    progress("numeric variants");
+    let (t, exact) = time(options.runs, || {
+        encode(&render_linear(&scene, &[Layer::Total]).expect("bench scene")[0], Encoding::Srgb)
+    });
+    let same_samples = exact.data().to_vec();
+    rows.push(Row {
+        group: NUMERIC,
+        variant: "f64 scalar path, libm pow, exact sRGB".into(),
+        mpix_s: Some(mpix(&scene, t)),
+        error: error8(&same_samples, &reference_bytes, Some(&interior)),
+        numeric: Some(Error8::default()),
+    });
+    for (pow, encode_method, name) in [
+        (PowMethod::Libm, EncodeMethod::Exact, "f32x8, libm pow, exact sRGB"),
+        (PowMethod::Simd, EncodeMethod::Exact, "f32x8, SIMD pow, exact sRGB"),
+        (PowMethod::Fast, EncodeMethod::Exact, "f32x8, fast pow, exact sRGB"),
+        (PowMethod::Libm, EncodeMethod::Lut, "f32x8, libm pow, sRGB table"),
+        (PowMethod::Fast, EncodeMethod::Lut, "f32x8, fast pow, sRGB table (default)"),
+    ] {
+        let opts = FastOptions { pow, encode: encode_method };
+        let (t, bytes) = time(options.runs, || fast::render_rgba(&scene, opts));
+        rows.push(Row {
+            group: NUMERIC,
+            variant: name.into(),
+            mpix_s: Some(mpix(&scene, t)),
+            error: error8(&bytes, &reference_bytes, Some(&interior)),
+            numeric: Some(error8(&bytes, &same_samples, None)),
+        });
+    }
+
+    progress("antialiasing");
+    for samples in [1u32, 2, 4, 8] {
+        let mut s = scene.clone();
+        s.image.samples = samples;
+        let (t, img) = time(options.runs, || render(&s).expect("bench scene"));
+        rows.push(Row {
+            group: "silhouette pixels",
+            variant: format!("{samples}×{samples} supersamples"),
+            mpix_s: Some(mpix(&s, t)),
+            error: error8(img.data(), &reference_bytes, Some(&edges)),
+            numeric: None,
+        });
+    }
+    let mut s = scene.clone();
+    s.image.antialias = Antialias::Coverage;
+    let (t, img) = time(options.runs, || render(&s).expect("bench scene"));
+    rows.push(Row {
+        group: "silhouette pixels",
+        variant: "analytic coverage, 1 sample".into(),
+        mpix_s: Some(mpix(&s, t)),
+        error: error8(img.data(), &reference_bytes, Some(&edges)),
+        numeric: None,
+    });
+
+    progress("Phong against Blinn-Phong");
+    rows.extend(model_rows(&scene, options)?);
+
+    progress("tessellations");
+    rows.extend(tessellation_rows(options, &mut progress)?);
+    Ok((rows, self_error))
+}
+
+/// Cost of each model and how far apart their images are at α and 4α.
+fn model_rows(scene: &Scene, options: &BenchOptions) -> Result<Vec<Row>> {
+    let with = |model, alpha: f64| {
+        let mut s = scene.clone();
+        s.model = model;
+        s.objects[0].material.alpha = alpha;
+        s
+    };
+    let alpha = 32.0;
+    let phong = with(SpecularModel::Phong, alpha);
+    let (tp, phong_img) = time(options.runs, || render(&phong).expect("bench scene"));
+    let mut rows = vec![Row {
+        group: "Phong vs Blinn-Phong",
+        variant: format!("Phong, α = {alpha}"),
+        mpix_s: Some(mpix(&phong, tp)),
+        error: Error8::default(),
+        numeric: None,
+    }];
+    for k in [1.0, 4.0] {
+        let blinn = with(SpecularModel::BlinnPhong, k * alpha);
+        let (tb, img) = time(options.runs, || render(&blinn).expect("bench scene"));
+        rows.push(Row {
+            group: "Phong vs Blinn-Phong",
+            variant: format!("Blinn-Phong, α = {} (vs Phong α = {alpha})", k * alpha),
+            mpix_s: Some(mpix(&blinn, tb)),
+            error: error8(img.data(), phong_img.data(), None),
+            numeric: None,
+        });
+    }
+    Ok(rows)
+}
+
+/// Flat, Gouraud and Phong shading of polygonal spheres against the analytic sphere.
+fn tessellation_rows(options: &BenchOptions, progress: &mut impl FnMut(&str)) -> Result<Vec<Row>> {
+    let mut scene = sphere_scene(options.poly_size)?;
+    scene.image.samples = 2;
+    let reference_bytes = rgba(&reference(&scene, options.reference_samples));
+    let Surface::Sphere(sphere) = scene.objects[0].surface else {
+        unreachable!("the bench scene is a sphere")
+    };
+    let mut rows = Vec::new();
+    for &segments in options.segments {
+        progress(&format!("tessellation {segments}"));
+        let poly = PolySphere::new(sphere, segments, (segments / 2).max(2));
+        for (shading, name) in
+            [(Shading::Flat, "flat"), (Shading::Gouraud, "Gouraud"), (Shading::Phong, "Phong")]
+        {
+            let mut s = scene.clone();
+            s.objects[0].surface = Surface::Polygonal(poly.clone());
+            s.objects[0].shading = shading;
+            let (t, img) = time(options.runs.min(3), || render(&s).expect("bench scene"));
+            rows.push(Row {
+                group: "polygonal sphere (2×2 samples)",
+                variant: format!("{name}, {segments}×{} polygons", (segments / 2).max(2)),
+                mpix_s: Some(mpix(&s, t)),
+                error: error8(img.data(), &reference_bytes, None),
+                numeric: None,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The table as Markdown.
+#[must_use]
+pub fn table(rows: &[Row]) -> String {
+    let mut out = String::from(
+        "| group | variant | Mpix/s | max | RMS | differing | vs f64 same samples: max / RMS / differing |\n|---|---|---:|---:|---:|---:|---|\n",
+    );
+    for r in rows {
+        let numeric = r.numeric.map_or(String::from("—"), |e| {
+            format!("{} / {:.3} / {:.3} %", e.max, e.rms, 100.0 * e.differing)
+        });
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {:.3} | {:.3} % | {} |\n",
+            r.group,
+            r.variant,
+            r.mpix_s.map_or("—".into(), |m| format!("{m:.1}")),
+            r.error.max,
+            r.error.rms,
+            100.0 * r.error.differing,
+            numeric
+        ));
+    }
+    out
+}
+
+/// The speed-against-error plot: one labelled point per variant (log axes), error against
+/// the converged reference (RMS levels, over the silhouette pixels for that group).
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] never in practice (a fixed 900 × 600 canvas).
+pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
+    use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, TextStyle};
+    use crate::figures::common::SERIES;
+    let (w, h) = (960.0, 640.0);
+    let mut c = Canvas::new(w, h, 1.0, Color::WHITE).expect("fixed size");
+    c.text(Point::from_xy(w / 2.0, 22.0), title, &TextStyle::new(15.0), Anchor::CENTER);
+    let shown: Vec<&Row> =
+        rows.iter().filter(|r| r.group != "Phong vs Blinn-Phong" && r.mpix_s.is_some()).collect();
+    let floor = 0.01;
+    let xs: Vec<f64> = shown.iter().map(|r| r.error.rms.max(floor)).collect();
+    let ys: Vec<f64> = shown.iter().map(|r| r.mpix_s.unwrap_or(1.0)).collect();
+    let span = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(0.0, f64::max);
+        (10f64.powf(lo.log10().floor()), 10f64.powf((hi * 1.5).log10().ceil()))
+    };
+    let (x0, x1) = span(&xs);
+    let (y0, y1) = span(&ys);
+    let plot = Plot::new(
+        Rect::from_xywh(10.0, 40.0, w - 20.0, h - 90.0),
+        Axis::log(x0, x1, "RMS error against the reference (8-bit levels; 0 shown as 0.01)"),
+        Axis::log(y0, y1, "speed (Mpix/s, whole image incl. 8-bit encoding)"),
+    );
+    plot.draw_frame(&mut c);
+    let mut groups: Vec<&str> = shown.iter().map(|r| r.group).collect();
+    groups.dedup();
+    // All labels in one call, so that they avoid each other; then each group's markers.
+    let all: Vec<(f64, f64)> = xs.iter().copied().zip(ys.iter().copied()).collect();
+    let labels: Vec<String> = shown.iter().map(|r| short_label(&r.variant)).collect();
+    let refs: Vec<&str> = labels.iter().map(String::as_str).collect();
+    plot.points(&mut c, &all, &Marker::circle(7.0, Color::from_rgba8(120, 120, 120, 255)), &refs);
+    let mut legend = Vec::new();
+    for (g, group) in groups.iter().enumerate() {
+        let pts: Vec<(f64, f64)> =
+            shown.iter().zip(&all).filter(|(r, _)| r.group == *group).map(|(_, p)| *p).collect();
+        plot.points(&mut c, &pts, &Marker::circle(7.0, SERIES[g % SERIES.len()]), &[]);
+        legend.push((*group, crate::draw::Stroke::new(6.0, SERIES[g % SERIES.len()])));
+    }
+    plot.legend(&mut c, &legend, crate::draw::Corner::BottomLeft);
+    Ok(c.into_pixmap())
+}
+
+/// A point label: the variant without its parenthesis.
+fn short_label(variant: &str) -> String {
+    let v = variant.split(" (").next().unwrap_or(variant);
+    v.replace("f32x8, ", "").replace(" polygons", "")
+}
