@@ -22,7 +22,8 @@ use crate::surface::Surface;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::OnceLock;
-use wide::f32x8;
+use wide::bytemuck::cast;
+use wide::{f32x8, i32x8};
 
 /// How x^α is computed for the specular factor and the spot falloff.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -211,9 +212,9 @@ impl<'a> Plan<'a> {
         let mut i = lo;
         while i < hi {
             let lanes = (hi - i).min(8);
-            let x = f32x8::new(std::array::from_fn(|k| (x0 + (i + k) as f64 * self.step[0]) as f32));
-            let block =
-                self.block(x, x0 + i as f64 * self.step[0], y, edges.as_deref_mut().map(|e| (e, i as u32)));
+            let x_first = x0 + i as f64 * self.step[0];
+            let x = f32x8::splat(x_first as f32) + LANES * f32x8::splat(self.step[0] as f32);
+            let block = self.block(x, x_first, y, edges.as_deref_mut().map(|e| (e, i as u32)));
             if let Some((colour, hit)) = block {
                 let [r, g, b] = colour.map(|c| (c * f32x8::splat(weight)).to_array());
                 let cover = hit.select(f32x8::splat(weight), f32x8::ZERO).to_array();
@@ -510,6 +511,9 @@ fn sphere_f(
     }
 }
 
+/// 0, 1, …, 7: the lane index.
+const LANES: f32x8 = f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+
 /// Eight 3-vectors, one per lane.
 #[derive(Clone, Copy)]
 struct V3 {
@@ -556,8 +560,7 @@ fn orthographic_hit(s: &SphereF, _x: f32x8, x_first: f64, y: f64, step: f64) -> 
         return None;
     }
     // dx relative to the centre, from f64 so that far-off centres lose nothing.
-    let dx0 = x_first - s.c.x;
-    let dx = f32x8::new(std::array::from_fn(|k| (dx0 + k as f64 * step) as f32));
+    let dx = f32x8::splat((x_first - s.c.x) as f32) + LANES * f32x8::splat(step as f32);
     let dy = f32x8::splat(dy);
     let d2 = dx * dx + dy * dy;
     let r2 = f32x8::splat(r * r);
@@ -616,18 +619,16 @@ fn pow8(x: f32x8, alpha: f32, method: PowMethod) -> f32x8 {
 /// log2 x for x > 0 (normal): exponent + 2/ln 2·atanh((m − 1)/(m + 1)) with m ∈ [√½, √2),
 /// the series to t⁷ (|t| ≤ 0.1716): |error| < 4e-8.
 fn fast_log2(x: f32x8) -> f32x8 {
-    let bits: [u32; 8] = x.to_array().map(f32::to_bits);
     // Split x = 2^e · m with m ∈ [√½, √2): shift the mantissa's range by half an octave.
-    let e: [f32; 8] = bits.map(|b| (((b.wrapping_add(0x004a_fb0d)) >> 23) as i32 - 127) as f32);
-    let m: [f32; 8] =
-        bits.map(|b| f32::from_bits(((b.wrapping_add(0x004a_fb0d)) & 0x007f_ffff).wrapping_add(0x3f35_04f3)));
-    let m = f32x8::new(m);
+    let bits = cast::<f32x8, i32x8>(x) + i32x8::splat(0x004a_fb0d);
+    let e = f32x8::from_i32x8((bits >> 23) - i32x8::splat(127));
+    let m: f32x8 = cast((bits & i32x8::splat(0x007f_ffff)) + i32x8::splat(0x3f35_04f3));
     let t = (m - f32x8::ONE) / (m + f32x8::ONE);
     let t2 = t * t;
     let p = f32x8::splat(0.412_198_57) * t2 + f32x8::splat(0.577_078_04);
     let p = p * t2 + f32x8::splat(0.961_796_7);
     let p = p * t2 + f32x8::splat(2.885_39);
-    f32x8::new(e) + t * p
+    e + t * p
 }
 
 /// 2^y: round y to n, 2^(y − n) by Cephes' degree-6 polynomial on [−½, ½] (2e-7 relative),
@@ -641,8 +642,8 @@ fn fast_exp2(y: f32x8) -> f32x8 {
         p = p * f + f32x8::splat(c);
     }
     let p = p * f + f32x8::ONE;
-    let scale: [f32; 8] = n.to_array().map(|n| f32::from_bits(((n as i32 + 127) as u32) << 23));
-    let out = p * f32x8::new(scale);
+    let scale: f32x8 = cast((n.round_int() + i32x8::splat(127)) << 23);
+    let out = p * scale;
     y.simd_le(f32x8::splat(-126.0)).select(f32x8::ZERO, out)
 }
 
