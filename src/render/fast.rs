@@ -638,6 +638,8 @@ fn fast_exp2(y: f32x8) -> f32x8 {
     let n = y.round();
     let f = y - n;
     let mut p = f32x8::splat(1.535_336_2e-4);
+    // Cephes' minimax coefficients; the last is close to, but is not, ln 2.
+    #[allow(clippy::approx_constant)]
     for c in [1.339_887_4e-3, 9.618_437e-3, 5.550_332_5e-2, 0.240_226_48, 0.693_147_2] {
         p = p * f + f32x8::splat(c);
     }
@@ -686,8 +688,11 @@ impl SrgbLut {
     }
 
     fn encode(&self, x: f32) -> u8 {
-        if !(x < 1.0) {
-            return if x >= 1.0 { 255 } else { 0 };
+        if x.is_nan() {
+            return 0;
+        }
+        if x >= 1.0 {
+            return 255;
         }
         let b = x.to_bits() >> 16;
         if x <= 0.0 || b < LUT_FIRST {

@@ -672,7 +672,7 @@ impl Validator<'_> {
     }
 
     fn positive(&self, key: Key, v: f64) -> Result<f64> {
-        if !(self.number(key, v)? > 0.0) {
+        if self.number(key, v)? <= 0.0 {
             return Err(self.invalid(key, format!("{v} must be > 0")));
         }
         Ok(v)

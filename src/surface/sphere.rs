@@ -36,7 +36,7 @@ impl Sphere {
         let perp = oc - b * ray.dir;
         let h = perp.length();
         let disc = (self.radius - h) * (self.radius + h);
-        if !(disc >= 0.0) {
+        if disc.is_nan() || disc < 0.0 {
             return None;
         }
         let s = disc.sqrt();
