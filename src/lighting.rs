@@ -111,7 +111,10 @@ impl Attenuation {
         self.a1 == 0.0 && self.a2 == 0.0
     }
 
-    /// True when a0 + a1·d + a2·d² > 0 for every d ≥ 0 (all coefficients finite).
+    /// True when a0 + a1·d + a2·d² > 0 for every d ≥ 0 (all coefficients finite), with a
+    /// margin: where a1 < 0 the minimum a0 − a1²/(4·a2) must stay above 10⁻³·a0, because
+    /// at that distance the three terms cancel and rounding (in f32 on the fast path)
+    /// could otherwise reach 0.
     #[must_use]
     pub fn is_positive_for_all_distances(&self) -> bool {
         let Attenuation { a0, a1, a2 } = *self;
@@ -120,9 +123,12 @@ impl Attenuation {
         }
         // With a2 ≥ 0 the minimum over d ≥ 0 is at d = 0 unless a1 < 0; then it is at
         // d = −a1/(2·a2) with value a0 − a1²/(4·a2).
-        a1 >= 0.0 || (a2 > 0.0 && a1 * a1 < 4.0 * a0 * a2)
+        a1 >= 0.0 || (a2 > 0.0 && a1 * a1 < 4.0 * a0 * a2 * (1.0 - ATTENUATION_MARGIN))
     }
 }
+
+/// Where a1 < 0, how far above 0 (relative to a0) the attenuation's minimum must stay.
+pub const ATTENUATION_MARGIN: f64 = 1e-3;
 
 /// A spot light's cone: f_spot = max(0, cos θ)^α where cos θ > cos θ_outer, else 0.
 ///

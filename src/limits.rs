@@ -17,9 +17,11 @@ pub const MAX_OBJECTS: usize = 256;
 pub const MAX_SEGMENTS: u32 = 1024;
 /// Most rings of a tessellated sphere.
 pub const MAX_RINGS: u32 = 512;
+/// Most polygons of all tessellated spheres of a scene together (2²⁰, about 140 MiB).
+pub const MAX_POLYGONS: u64 = 1 << 20;
 /// Most bumps or waves in one heightfield.
 pub const MAX_TERMS: usize = 256;
-/// Most pixels in a heightmap image (16 Mi).
+/// Most pixels in a heightmap image, and in all of a scene's heightmaps together (16 Mi).
 pub const MAX_HEIGHTMAP_PIXELS: u64 = 1 << 24;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;

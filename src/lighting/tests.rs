@@ -145,6 +145,8 @@ fn attenuation_positivity() {
     assert!(ok(1.0, 0.0, 0.0));
     assert!(ok(0.1, 2.0, 3.0));
     assert!(ok(1.0, -1.0, 1.0)); // 1 − d + d² > 0 everywhere (minimum 3/4).
+    assert!(ok(1.0, -1.99, 1.0)); // minimum 0.0099 > 10⁻³.
+    assert!(!ok(1.0, -1.9995, 1.0)); // minimum 0.0005: too close to 0 to survive rounding.
     assert!(!ok(1.0, -2.0, 1.0)); // (1 − d)² is 0 at d = 1.
     assert!(!ok(0.0, 0.0, 1.0)); // 1/d² is infinite at d = 0.
     assert!(!ok(1.0, -0.1, 0.0)); // negative beyond d = 10.

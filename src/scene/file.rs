@@ -65,7 +65,7 @@ pub(super) fn parse(text: &str, name: &str, options: &LoadOptions) -> Result<Sce
         let key = if key == "." || key.is_empty() { String::new() } else { format!("{key}: ") };
         syntax(e.into_inner(), key)
     })?;
-    Validator { file: name, options }.scene(file)
+    Validator { file: name, options, heightmap_pixels: std::cell::Cell::new(0) }.scene(file)
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.
@@ -295,6 +295,8 @@ impl<'de> Visitor<'de> for ColourVisitor {
 struct Validator<'a> {
     file: &'a str,
     options: &'a LoadOptions,
+    /// Heightmap pixels read so far: all of a scene's heightmaps share one budget.
+    heightmap_pixels: std::cell::Cell<u64>,
 }
 
 type Key<'k> = &'k str;
@@ -316,6 +318,21 @@ impl Validator<'_> {
             return Err(self.invalid(
                 "sphere",
                 format!("{objects} objects is over the limit of {}", limits::MAX_OBJECTS),
+            ));
+        }
+        let polygons: u64 = f
+            .sphere
+            .iter()
+            .filter_map(|s| s.tessellation.as_ref())
+            .map(|t| u64::from(t.segments) * u64::from(t.rings))
+            .sum();
+        if polygons > limits::MAX_POLYGONS {
+            return Err(self.invalid(
+                "sphere",
+                format!(
+                    "the tessellations have {polygons} polygons in all, over the limit of {}",
+                    limits::MAX_POLYGONS
+                ),
             ));
         }
         let image = self.image(f.image)?;
@@ -595,6 +612,17 @@ impl Validator<'_> {
                 ),
             ));
         }
+        let total = self.heightmap_pixels.get() + u64::from(w) * u64::from(h);
+        if total > limits::MAX_HEIGHTMAP_PIXELS {
+            return Err(self.invalid(
+                key,
+                format!(
+                    "the scene's heightmaps have {total} pixels in all, over the limit of {}",
+                    limits::MAX_HEIGHTMAP_PIXELS
+                ),
+            ));
+        }
+        self.heightmap_pixels.set(total);
         let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
         let img = reader.decode().map_err(|e| bad(e.to_string()))?.into_luma16();
         let samples = img.pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect();

@@ -16,7 +16,7 @@ use phongfig::lighting::{
     Attenuation, Emitter, Light, Lighting, Material, Rgb, SpecularModel, SpotCone, Term, Terms, reflect,
     shade, specular_factor,
 };
-use phongfig::render::{Layer, render, render_linear};
+use phongfig::render::{Layer, encode, render, render_linear};
 use phongfig::scene::{ImageSettings, LoadOptions, Object, Scene, Shading};
 use phongfig::surface::{Bump, HeightKind, Heightfield, PolySphere, Sphere, Surface, Wave};
 use proptest::prelude::*;
@@ -325,36 +325,36 @@ proptest! {
     }
 }
 
-/// a0 > 0 and a1 < 0 < a2 with a1² < 4·a0·a2 to within a few ulps: the validator's
-/// "positive for every d ≥ 0" boundary, and three distances at and either side of the
+/// a0 > 0 and a1 < 0 < a2 with a1² just below 4·a0·a2, on both sides of the validator's
+/// margin (it accepts a1² < 4·a0·a2·(1 − 10⁻³), i.e. a shave ≳ 5·10⁻⁴ here). Also gives the
 /// minimum d = −a1/(2·a2).
 fn borderline_attenuation() -> impl Strategy<Value = (Attenuation, f64)> {
-    (scale(), scale(), prop::sample::select(vec![1e-16, 2e-16, 1e-15, 1e-13, 1e-9]), -1i32..=1).prop_map(
-        |(a0, a2, shave, step)| {
-            let a1 = -2.0 * (a0 * a2).sqrt() * (1.0 - shave);
-            let d_min = -a1 / (2.0 * a2);
-            let d = match step {
-                -1 => d_min.next_down(),
-                0 => d_min,
-                _ => d_min.next_up(),
-            };
-            (Attenuation { a0, a1, a2 }, d)
-        },
-    )
+    let shaves = vec![1e-16, 1e-9, 4.9e-4, 5.01e-4, 5.1e-4, 6e-4, 1e-3, 1e-2, 0.1];
+    (scale(), scale(), prop::sample::select(shaves)).prop_map(|(a0, a2, shave)| {
+        let a1 = -2.0 * (a0 * a2).sqrt() * (1.0 - shave);
+        (Attenuation { a0, a1, a2 }, -a1 / (2.0 * a2))
+    })
 }
 
 proptest! {
-    #![proptest_config(config(256))]
+    #![proptest_config(config(1024))]
 
     /// Whenever `Attenuation::is_positive_for_all_distances` accepts coefficients (as the
-    /// scene validator does), f_att(d) is finite and > 0 at every d ≥ 0, including next to
-    /// the minimum of a0 + a1·d + a2·d² when a1 < 0. Tolerance: none (the property is
-    /// about the sign of the float result).
+    /// scene validator does), f_att(d) is finite and > 0 at every d ≥ 0, in f64 and in the
+    /// fast path's f32: here at the minimum of a0 + a1·d + a2·d² (a1 < 0) and 8 ulps either
+    /// side. Tolerance: none (the property is about the sign of the float result).
     #[test]
-    fn accepted_attenuation_is_finite_and_positive((a, d) in borderline_attenuation()) {
+    fn accepted_attenuation_is_finite_and_positive((a, d_min) in borderline_attenuation()) {
         prop_assume!(a.is_positive_for_all_distances());
-        let f = a.factor(d);
-        prop_assert!(f.is_finite() && f > 0.0, "{a:?} at d = {d:e}: f_att = {f:e}, a0 + a1·d + a2·d² = {:e}", 1.0 / f);
+        // d_min and its neighbours, 8 ulps either side (d_min > 0, so the bits are ordered).
+        for k in -8i64..=8 {
+            let d = f64::from_bits(d_min.to_bits().wrapping_add_signed(k));
+            let f = a.factor(d);
+            prop_assert!(f.is_finite() && f > 0.0, "{a:?} at d = {d:?}: f_att = {f:e}");
+            let (a0, a1, a2, d) = (a.a0 as f32, a.a1 as f32, a.a2 as f32, d as f32);
+            let f32_factor = 1.0 / (a0 + a1 * d + a2 * d * d);
+            prop_assert!(f32_factor.is_finite() && f32_factor > 0.0, "{a:?} at d = {d:?}: f32 f_att = {f32_factor:e}");
+        }
     }
 }
 
@@ -462,23 +462,51 @@ fn bytes(scene: &Scene) -> Vec<u8> {
     render(scene).unwrap().data().to_vec()
 }
 
+/// RGBA bytes of the f64 path's render (the reference the fast path is measured against).
+fn reference_bytes(scene: &Scene) -> Vec<u8> {
+    encode(&render_linear(scene, &[Layer::Total]).unwrap()[0], scene.image.encoding).data().to_vec()
+}
+
 proptest! {
     #![proptest_config(config(64))]
 
     /// Rotating the whole scene (camera, lights, sphere) by any rotation about the sphere's
     /// centre changes no channel of any pixel by more than one 8-bit level (32 × 32, one
-    /// sample, analytic sphere, all three kinds of light, r from 1e-6 to 1e6).
+    /// sample, analytic sphere, all three kinds of light, r from 1e-6 to 1e6), on the fast
+    /// f32 path (`render`) and on the f64 path (`render_linear`) alike.
     #[test]
     fn rotating_the_scene_about_the_sphere_leaves_the_image_unchanged(
         scene in sphere_scene(), axis in unit(), angle in 0.0f64..2.0 * PI,
     ) {
         let Surface::Sphere(sphere) = &scene.objects[0].surface else { unreachable!() };
         let turned = rotated(&scene, DQuat::from_axis_angle(axis, angle), sphere.center);
-        let (a, b) = (bytes(&scene), bytes(&turned));
-        let diffs: Vec<u8> = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).collect();
-        let worst = diffs.iter().copied().max().unwrap_or(0);
-        let count = diffs.iter().filter(|&&d| d > 1).count();
-        prop_assert!(worst <= 1, "{count} channels differ by more than 1 level (worst {worst})");
+        for (path, render) in [("fast", bytes as fn(&Scene) -> Vec<u8>), ("f64", reference_bytes)] {
+            let (a, b) = (render(&scene), render(&turned));
+            let diffs: Vec<u8> = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).collect();
+            let worst = diffs.iter().copied().max().unwrap_or(0);
+            let count = diffs.iter().filter(|&&d| d > 1).count();
+            prop_assert!(worst <= 1, "{path} path: {count} channels differ by more than 1 level (worst {worst})");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// The fast f32 path and the f64 path agree within the bound `phongfig bench` measures
+    /// on its scene (0 levels there): here, over random sphere scenes at scales 1e-6 … 1e6
+    /// and every kind of light, no channel differs by more than 1 level except where a
+    /// silhouette sample flips between hit and miss (f32 and f64 discriminants of opposite
+    /// sign), which at most 2 % of the pixels may do; at least 97 % of pixels are identical.
+    #[test]
+    fn fast_and_f64_paths_agree(scene in sphere_scene()) {
+        let (fast, exact) = (bytes(&scene), reference_bytes(&scene));
+        let pixels = fast.len() / 4;
+        let px_diff = |k: usize| (0..3).map(|c| fast[4 * k + c].abs_diff(exact[4 * k + c])).max().unwrap();
+        let flips = (0..pixels).filter(|&k| px_diff(k) > 1).count();
+        let differing = (0..pixels).filter(|&k| px_diff(k) > 0).count();
+        prop_assert!(flips as f64 <= 0.02 * pixels as f64, "{flips} pixels differ by more than a level");
+        prop_assert!(differing as f64 <= 0.03 * pixels as f64, "{differing} pixels differ");
     }
 }
 
@@ -555,22 +583,27 @@ fn mixed_scene() -> impl Strategy<Value = Scene> {
         })
 }
 
-/// Renders `scene`'s total and specular layers to linear images on a rayon pool of
-/// `threads` threads, as raw f64 bits.
-fn linear_bits_on(threads: usize, scene: &Scene) -> Vec<u64> {
+/// On a rayon pool of `threads` threads: the f64 path's total and specular layers as raw
+/// f64 bits, and `render`'s RGBA bytes (the fast path when every object is an analytic
+/// sphere).
+fn renders_on(threads: usize, scene: &Scene) -> (Vec<u64>, Vec<u8>) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    let images = pool.install(|| render_linear(scene, &[Layer::Total, Layer::Term(Term::Specular)])).unwrap();
-    images.iter().flat_map(|img| img.pixels.iter().flat_map(|c| c.to_array().map(f64::to_bits))).collect()
+    pool.install(|| {
+        let images = render_linear(scene, &[Layer::Total, Layer::Term(Term::Specular)]).unwrap();
+        let bits =
+            images.iter().flat_map(|img| img.pixels.iter().flat_map(|c| c.to_array().map(f64::to_bits)));
+        (bits.collect(), bytes(scene))
+    })
 }
 
 proptest! {
     #![proptest_config(config(48))]
 
-    /// The linear image (total and a term layer) is bit-identical (tolerance 0) on a rayon
-    /// pool of 1 thread and of 2–6 threads.
+    /// The f64 path's linear image (total and a term layer) and `render`'s bytes are
+    /// identical (tolerance 0) on a rayon pool of 1 thread and of 2–6 threads.
     #[test]
     fn image_is_identical_whatever_the_thread_count(scene in mixed_scene(), threads in 2usize..=6) {
-        prop_assert!(linear_bits_on(1, &scene) == linear_bits_on(threads, &scene), "1 vs {} threads", threads);
+        prop_assert!(renders_on(1, &scene) == renders_on(threads, &scene), "1 vs {} threads", threads);
     }
 }
 

@@ -280,3 +280,10 @@ fn line_column_counts_characters() {
     assert_eq!(line_column("ab\nαβγ = x", 3 + 6), (2, 4));
     assert_eq!(line_column("", 10), (1, 1));
 }
+
+#[test]
+fn all_tessellations_together_have_a_budget() {
+    let one = "[[sphere]]\ntessellation = { segments = 1024, rings = 512 }\n";
+    parse_ok(&one.repeat(2));
+    assert_err(&one.repeat(5), &["polygons", "limit"]);
+}
