@@ -90,6 +90,9 @@ struct SphereF {
     k_s: [f32; 3],
     alpha: f32,
     lights: Vec<LightF>,
+    /// Coverage mode: the squared distances from the axis between which a pixel centre is
+    /// near enough the outline for the pixel to be crossed by it, (r ∓ half a diagonal)².
+    band: [f32; 2],
     /// The f64 originals, for coverage-mode edge pixels.
     center: DVec3,
     radius: f64,
@@ -146,11 +149,17 @@ impl<'a> Plan<'a> {
         };
         let step = [plane_h * (w / h) / w, plane_h / h];
         let frame = |v: DVec3| DVec3::new(v.dot(camera.right), v.dot(camera.up), -v.dot(camera.forward));
+        let half_diag = 0.5 * step[0].hypot(step[1]) * 1.0001;
         let spheres = scene
             .objects
             .iter()
             .filter_map(|o| match o.surface {
-                Surface::Sphere(s) => Some(sphere_f(scene, &frame, s.center, s.radius, &o.material)),
+                Surface::Sphere(s) => {
+                    let mut f = sphere_f(scene, &frame, s.center, s.radius, &o.material);
+                    let (lo, hi) = ((s.radius - half_diag).max(0.0), s.radius + half_diag);
+                    f.band = [(lo * lo) as f32, (hi * hi) as f32];
+                    Some(f)
+                }
                 _ => None,
             })
             .collect();
@@ -266,7 +275,6 @@ impl<'a> Plan<'a> {
         let mut best = f32x8::splat(f32::INFINITY);
         let mut colour = [f32x8::ZERO; 3];
         let mut any = false;
-        let half_diag = 0.5 * (self.step[0].hypot(self.step[1]));
         for s in &self.spheres {
             let hit = match self.camera.projection {
                 Projection::Orthographic { .. } => orthographic_hit(s, x, x_first, y, self.step[0]),
@@ -274,13 +282,12 @@ impl<'a> Plan<'a> {
             };
             let Some(hit) = hit else { continue };
             if let Some((list, first)) = edges.as_mut() {
-                let d = hit.d2.sqrt();
-                let band = (d - f32x8::splat(s.r)).abs().simd_lt(f32x8::splat(half_diag as f32 * 1.0001));
-                let bits = band.to_bitmask();
-                for k in 0..8 {
-                    if bits & (1 << k) != 0 {
-                        list.push(*first + k);
-                    }
+                // Within half a pixel diagonal of the outline: (r − h)² ≤ d² ≤ (r + h)².
+                let band = hit.d2.simd_ge(f32x8::splat(s.band[0])) & hit.d2.simd_le(f32x8::splat(s.band[1]));
+                let mut bits = band.to_bitmask();
+                while bits != 0 {
+                    list.push(*first + bits.trailing_zeros());
+                    bits &= bits - 1;
                 }
             }
             let mask = hit.mask & hit.depth.simd_lt(best);
@@ -505,6 +512,7 @@ fn sphere_f(
         k_s: f3(m.k_s),
         alpha: m.alpha as f32,
         lights,
+        band: [0.0, 0.0],
         center,
         radius,
         material: *m,
