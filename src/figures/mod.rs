@@ -6,9 +6,20 @@
 //! helpers that put rendered panels onto a [`Canvas`].
 
 pub mod common;
+mod fig01_phong_sphere;
+mod fig02_vectors;
+mod fig03_inverse_square;
 mod fig04_angular_falloff;
+mod fig05_directional_light;
+mod fig06_point_light;
+mod fig07_spotlights;
+mod fig08_material_scattering;
+mod fig09_reflection_vector;
 mod fig10_reflection_terms;
 mod fig11_terms_no_ambient;
+mod fig12_flat_vs_phong;
+mod fig13_halfway_vector;
+mod fig14_phong_vs_blinn;
 
 use crate::draw::{Canvas, Pixmap};
 use crate::error::{Error, Result};
@@ -93,8 +104,22 @@ impl Figure {
     }
 }
 
-static REGISTRY: &[Figure] =
-    &[fig04_angular_falloff::FIGURE, fig10_reflection_terms::FIGURE, fig11_terms_no_ambient::FIGURE];
+static REGISTRY: &[Figure] = &[
+    fig01_phong_sphere::FIGURE,
+    fig02_vectors::FIGURE,
+    fig03_inverse_square::FIGURE,
+    fig04_angular_falloff::FIGURE,
+    fig05_directional_light::FIGURE,
+    fig06_point_light::FIGURE,
+    fig07_spotlights::FIGURE,
+    fig08_material_scattering::FIGURE,
+    fig09_reflection_vector::FIGURE,
+    fig10_reflection_terms::FIGURE,
+    fig11_terms_no_ambient::FIGURE,
+    fig12_flat_vs_phong::FIGURE,
+    fig13_halfway_vector::FIGURE,
+    fig14_phong_vs_blinn::FIGURE,
+];
 
 /// Every figure, in the lecture's order.
 #[must_use]
