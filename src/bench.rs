@@ -26,7 +26,7 @@ use crate::render::coverage::disc_rect_area;
 use crate::render::fast::{self, EncodeMethod, FastOptions, PowMethod};
 use crate::render::{Layer, LinearImage, encode, render, render_linear};
 use crate::scene::{Antialias, LoadOptions, Object, Scene, Shading};
-use crate::surface::{PolySphere, Sphere, Surface};
+use crate::surface::{Normals, PolySphere, Sphere, Surface};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -365,6 +365,9 @@ pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Ve
 
     progress("tessellations");
     rows.extend(tessellation_rows(options, &mut progress)?);
+
+    progress("heightfield normals");
+    rows.extend(normal_rows(options)?);
     Ok((rows, self_error))
 }
 
@@ -431,6 +434,51 @@ fn tessellation_rows(options: &BenchOptions, progress: &mut impl FnMut(&str)) ->
     Ok(rows)
 }
 
+/// The bumps scene (`scenes/bumps.toml`) at 1 sample.
+pub const BUMPS_SCENE: &str = include_str!("../scenes/bumps.toml");
+
+/// Heightfield normals from finite differences of several steps against the analytic
+/// gradient, on the bumps scene at the same samples.
+fn normal_rows(options: &BenchOptions) -> Result<Vec<Row>> {
+    let mut scene = Scene::from_toml(BUMPS_SCENE, "scenes/bumps.toml", &LoadOptions::default())?;
+    scene.image.width = options.poly_size * 5 / 3;
+    scene.image.height = options.poly_size;
+    scene.image.samples = 1;
+    let with = |normals| {
+        let mut s = scene.clone();
+        for o in &mut s.objects {
+            if let Surface::Heightfield(h) = &mut o.surface {
+                h.normals = normals;
+            }
+        }
+        s
+    };
+    let analytic = with(Normals::Analytic);
+    let (t, reference_img) = time(options.runs.min(3), || render(&analytic).expect("bench scene"));
+    let mut rows = vec![Row {
+        group: HEIGHTFIELD,
+        variant: "analytic gradient".into(),
+        mpix_s: Some(mpix(&analytic, t)),
+        error: Error8::default(),
+        numeric: None,
+    }];
+    for step in [1e-1, 1e-2, 1e-3, 1e-5, 1e-7, 1e-9] {
+        let s = with(Normals::FiniteDifference { step });
+        let (t, img) = time(options.runs.min(3), || render(&s).expect("bench scene"));
+        rows.push(Row {
+            group: HEIGHTFIELD,
+            variant: format!("central differences, step {step:e}"),
+            mpix_s: Some(mpix(&s, t)),
+            error: error8(img.data(), reference_img.data(), None),
+            numeric: None,
+        });
+    }
+    Ok(rows)
+}
+
+/// The heightfield group (errors against the analytic-gradient image at the same samples).
+pub const HEIGHTFIELD: &str = "heightfield normals (vs analytic)";
+
 /// The table as Markdown.
 #[must_use]
 pub fn table(rows: &[Row]) -> String {
@@ -456,54 +504,114 @@ pub fn table(rows: &[Row]) -> String {
 }
 
 /// The speed-against-error plot: one labelled point per variant (log axes), error against
-/// the converged reference (RMS levels, over the silhouette pixels for that group).
+/// the group's reference (RMS levels). Variants of one group that land on the same spot
+/// (0 error at similar speed) share one point and one label.
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] never in practice (a fixed 900 × 600 canvas).
+/// [`crate::Error::TooLarge`] never in practice (a fixed 960 × 660 canvas).
 pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
-    use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, TextStyle};
-    use crate::figures::common::SERIES;
-    let (w, h) = (960.0, 640.0);
+    use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
+    use crate::figures::common::{SERIES, legend_strip};
+    let (w, h) = (960.0, 660.0);
     let mut c = Canvas::new(w, h, 1.0, Color::WHITE).expect("fixed size");
     c.text(Point::from_xy(w / 2.0, 22.0), title, &TextStyle::new(15.0), Anchor::CENTER);
-    let shown: Vec<&Row> =
-        rows.iter().filter(|r| r.group != "Phong vs Blinn-Phong" && r.mpix_s.is_some()).collect();
     let floor = 0.01;
-    let xs: Vec<f64> = shown.iter().map(|r| r.error.rms.max(floor)).collect();
-    let ys: Vec<f64> = shown.iter().map(|r| r.mpix_s.unwrap_or(1.0)).collect();
-    let span = |v: &[f64]| {
-        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = v.iter().copied().fold(0.0, f64::max);
+    // (group, x, y, label), merging coincident points of a group.
+    let mut points: Vec<(&str, f64, f64, String)> = Vec::new();
+    for r in rows.iter().filter(|r| r.group != "Phong vs Blinn-Phong") {
+        let Some(y) = r.mpix_s else { continue };
+        let x = r.error.rms.max(floor);
+        let label = short_label(&r.variant);
+        match points.iter_mut().find(|p| p.0 == r.group && p.1 == x && (p.2 / y).ln().abs() < 0.08) {
+            Some(p) => p.3 = merge_labels(&p.3, &label),
+            None => points.push((r.group, x, y, label)),
+        }
+    }
+    let span = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
         (10f64.powf(lo.log10().floor()), 10f64.powf((hi * 1.5).log10().ceil()))
     };
-    let (x0, x1) = span(&xs);
-    let (y0, y1) = span(&ys);
+    let (x0, x1) = span(&mut points.iter().map(|p| p.1));
+    let (y0, y1) = span(&mut points.iter().map(|p| p.2));
     let plot = Plot::new(
-        Rect::from_xywh(10.0, 40.0, w - 20.0, h - 90.0),
+        Rect::from_xywh(10.0, 40.0, w - 20.0, h - 110.0),
         Axis::log(x0, x1, "RMS error against the reference (8-bit levels; 0 shown as 0.01)"),
         Axis::log(y0, y1, "speed (Mpix/s, whole image incl. 8-bit encoding)"),
     );
     plot.draw_frame(&mut c);
-    let mut groups: Vec<&str> = shown.iter().map(|r| r.group).collect();
-    groups.dedup();
     // All labels in one call, so that they avoid each other; then each group's markers.
-    let all: Vec<(f64, f64)> = xs.iter().copied().zip(ys.iter().copied()).collect();
-    let labels: Vec<String> = shown.iter().map(|r| short_label(&r.variant)).collect();
-    let refs: Vec<&str> = labels.iter().map(String::as_str).collect();
-    plot.points(&mut c, &all, &Marker::circle(7.0, Color::from_rgba8(120, 120, 120, 255)), &refs);
+    let all: Vec<(f64, f64)> = points.iter().map(|p| (p.1, p.2)).collect();
+    let labels: Vec<&str> = points.iter().map(|p| p.3.as_str()).collect();
+    plot.points(&mut c, &all, &Marker::circle(7.0, Color::from_rgba8(120, 120, 120, 255)), &labels);
+    let mut groups: Vec<&str> = points.iter().map(|p| p.0).collect();
+    groups.dedup();
     let mut legend = Vec::new();
     for (g, group) in groups.iter().enumerate() {
-        let pts: Vec<(f64, f64)> =
-            shown.iter().zip(&all).filter(|(r, _)| r.group == *group).map(|(_, p)| *p).collect();
-        plot.points(&mut c, &pts, &Marker::circle(7.0, SERIES[g % SERIES.len()]), &[]);
-        legend.push((*group, crate::draw::Stroke::new(6.0, SERIES[g % SERIES.len()])));
+        let colour = SERIES[g % SERIES.len()];
+        let pts: Vec<(f64, f64)> = points.iter().filter(|p| p.0 == *group).map(|p| (p.1, p.2)).collect();
+        plot.points(&mut c, &pts, &Marker::circle(7.0, colour), &[]);
+        legend.push(((*group).to_owned(), Stroke::new(6.0, colour)));
     }
-    plot.legend(&mut c, &legend, crate::draw::Corner::BottomLeft);
+    legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend);
     Ok(c.into_pixmap())
+}
+
+/// One label for two coincident points: "step 1e-5" + "step 1e-7" → "step 1e-5, 1e-7"
+/// when only the last word differs, else both joined by " / ".
+fn merge_labels(a: &str, b: &str) -> String {
+    let tail = a.rsplit(" / ").next().unwrap_or(a);
+    match b.rsplit_once(' ') {
+        Some((stem, last)) if tail.starts_with(&format!("{stem} ")) => format!("{a}, {last}"),
+        _ => format!("{a} / {b}"),
+    }
 }
 
 /// A point label: the variant without its parenthesis.
 fn short_label(variant: &str) -> String {
     let v = variant.split(" (").next().unwrap_or(variant);
     v.replace("f32x8, ", "").replace(" polygons", "")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coincident_labels_merge_readably() {
+        let a = merge_labels("central differences, step 1e-5", "central differences, step 1e-7");
+        assert_eq!(a, "central differences, step 1e-5, 1e-7");
+        assert_eq!(
+            merge_labels(&a, "central differences, step 1e-9"),
+            "central differences, step 1e-5, 1e-7, 1e-9"
+        );
+        let b = merge_labels("analytic gradient", "central differences, step 1e-5");
+        assert_eq!(b, "analytic gradient / central differences, step 1e-5");
+        assert_eq!(merge_labels(&b, "central differences, step 1e-9"), format!("{b}, 1e-9"));
+    }
+
+    #[test]
+    fn error8_counts_levels_and_pixels() {
+        let a = [10u8, 20, 30, 255, 0, 0, 0, 255];
+        let b = [12u8, 20, 30, 255, 0, 0, 0, 255];
+        let e = error8(&a, &b, None);
+        assert_eq!(e.max, 2);
+        assert!((e.rms - (4.0f64 / 6.0).sqrt()).abs() < 1e-12);
+        assert!((e.differing - 0.5).abs() < 1e-12);
+        assert_eq!(error8(&a, &b, Some(&[false, true])).max, 0);
+    }
+
+    #[test]
+    fn reference_converges_and_matches_the_fast_path_in_the_interior() {
+        let scene = sphere_scene(128).unwrap();
+        let (r8, r12) = (reference(&scene, 8), reference(&scene, 12));
+        assert!(max_level_difference(&r8, &r12) < 0.5);
+        let edges = edge_mask(&scene);
+        assert!(edges.iter().filter(|&&e| e).count() > 100);
+        let interior: Vec<bool> = edges.iter().map(|e| !e).collect();
+        let fast = crate::render::render(&scene).unwrap();
+        // One sample against the pixel's average: curvature near the limb costs a few
+        // levels at this size (r ≈ 51 pixels); `phongfig bench` at 1024² shows 1.
+        let e = error8(fast.data(), &rgba(&r12), Some(&interior));
+        assert!(e.max <= 3 && e.rms < 0.2, "{e:?}");
+    }
 }

@@ -76,11 +76,26 @@ pub enum HeightKind {
     Image(HeightMap),
 }
 
+/// How a heightfield's shading normal is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Normals {
+    /// From the analytic gradient of h (the default).
+    #[default]
+    Analytic,
+    /// From central differences of h with this step (for `phongfig bench`).
+    FiniteDifference {
+        /// The step, in domain units.
+        step: f64,
+    },
+}
+
 /// z = h(x, y) over [min.x, max.x] × [min.y, max.y].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Heightfield {
     /// Which function h is.
     pub kind: HeightKind,
+    /// How hits get their normal.
+    pub normals: Normals,
     /// Constant added to h.
     pub base: f64,
     /// Lower corner of the domain.
@@ -166,7 +181,7 @@ impl Heightfield {
         };
         // The grid's bounds are tighter than the global ones: a shorter path to march.
         let z_range = grid.as_ref().map_or((base + lo, base + hi), CellGrid::z_range);
-        Heightfield { kind, base, min, max, z_range, lipschitz, grid, gaussians }
+        Heightfield { kind, normals: Normals::Analytic, base, min, max, z_range, lipschitz, grid, gaussians }
     }
 
     /// h(x, y).
@@ -244,7 +259,12 @@ impl Heightfield {
             self.march(ray, t0, t1)?
         };
         let point = ray.at(t);
-        Some(Hit { t, point, normal: self.normal(point.truncate()), patch: None })
+        let p = point.truncate();
+        let normal = match self.normals {
+            Normals::Analytic => self.normal(p),
+            Normals::FiniteDifference { step } => self.normal_finite_difference(p, step),
+        };
+        Some(Hit { t, point, normal, patch: None })
     }
 
     /// The ray's parameter interval inside the bounding box, clipped to t ≥ 0.
