@@ -423,7 +423,7 @@ fn tessellation_rows(options: &BenchOptions, progress: &mut impl FnMut(&str)) ->
             s.objects[0].shading = shading;
             let (t, img) = time(options.runs.min(3), || render(&s).expect("bench scene"));
             rows.push(Row {
-                group: "polygonal sphere (2×2 samples)",
+                group: POLYGONAL,
                 variant: format!("{name}, {segments}×{} polygons", (segments / 2).max(2)),
                 mpix_s: Some(mpix(&s, t)),
                 error: error8(img.data(), &reference_bytes, None),
@@ -476,6 +476,9 @@ fn normal_rows(options: &BenchOptions) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
+/// The polygonal-sphere group (errors against the analytic sphere's reference).
+pub const POLYGONAL: &str = "polygonal sphere (2×2 samples)";
+
 /// The heightfield group (errors against the analytic-gradient image at the same samples).
 pub const HEIGHTFIELD: &str = "heightfield normals (vs analytic)";
 
@@ -512,16 +515,25 @@ pub fn table(rows: &[Row]) -> String {
 pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
     use crate::figures::common::{SERIES, legend_strip};
-    let (w, h) = (960.0, 660.0);
+    let (w, h) = (1100.0, 720.0);
     let mut c = Canvas::new(w, h, 1.0, Color::WHITE).expect("fixed size");
     c.text(Point::from_xy(w / 2.0, 22.0), title, &TextStyle::new(15.0), Anchor::CENTER);
     let floor = 0.01;
-    // (group, x, y, label), merging coincident points of a group.
+    // (group, x, y, label), merging coincident points of a group. Polygonal spheres are
+    // drawn as one line per shading method, labelled at the coarsest and finest mesh.
     let mut points: Vec<(&str, f64, f64, String)> = Vec::new();
+    let poly: Vec<&Row> = rows.iter().filter(|r| r.group == POLYGONAL).collect();
     for r in rows.iter().filter(|r| r.group != "Phong vs Blinn-Phong") {
         let Some(y) = r.mpix_s else { continue };
         let x = r.error.rms.max(floor);
-        let label = short_label(&r.variant);
+        let ends = poly.first().zip(poly.last()).map(|(a, b)| (mesh_of(&a.variant), mesh_of(&b.variant)));
+        let label = match ends {
+            Some((coarse, fine)) if r.group == POLYGONAL => {
+                let mesh = mesh_of(&r.variant);
+                if mesh == coarse || mesh == fine { short_label(&r.variant) } else { String::new() }
+            }
+            _ => short_label(&r.variant),
+        };
         match points.iter_mut().find(|p| p.0 == r.group && p.1 == x && (p.2 / y).ln().abs() < 0.08) {
             Some(p) => p.3 = merge_labels(&p.3, &label),
             None => points.push((r.group, x, y, label)),
@@ -548,12 +560,27 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     let mut legend = Vec::new();
     for (g, group) in groups.iter().enumerate() {
         let colour = SERIES[g % SERIES.len()];
+        if *group == POLYGONAL {
+            for method in ["flat", "Gouraud", "Phong"] {
+                let line: Vec<(f64, f64)> = poly
+                    .iter()
+                    .filter(|r| r.variant.starts_with(method))
+                    .map(|r| (r.error.rms.max(floor), r.mpix_s.unwrap_or(1.0)))
+                    .collect();
+                plot.polyline(&mut c, &line, &Stroke::new(1.2, colour));
+            }
+        }
         let pts: Vec<(f64, f64)> = points.iter().filter(|p| p.0 == *group).map(|p| (p.1, p.2)).collect();
         plot.points(&mut c, &pts, &Marker::circle(7.0, colour), &[]);
         legend.push(((*group).to_owned(), Stroke::new(6.0, colour)));
     }
     legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend);
     Ok(c.into_pixmap())
+}
+
+/// "flat, 16×8 polygons" → "16×8".
+fn mesh_of(variant: &str) -> &str {
+    variant.split(", ").nth(1).and_then(|m| m.split(' ').next()).unwrap_or("")
 }
 
 /// One label for two coincident points: "step 1e-5" + "step 1e-7" → "step 1e-5, 1e-7"
