@@ -480,7 +480,7 @@ fn normal_rows(options: &BenchOptions) -> Result<Vec<Row>> {
 pub const POLYGONAL: &str = "polygonal sphere (2×2 samples)";
 
 /// The heightfield group (errors against the analytic-gradient image at the same samples).
-pub const HEIGHTFIELD: &str = "heightfield normals (vs analytic)";
+pub const HEIGHTFIELD: &str = "heightfield normals: central differences vs analytic";
 
 /// The table as Markdown.
 #[must_use]
@@ -596,7 +596,7 @@ fn merge_labels(a: &str, b: &str) -> String {
 /// A point label: the variant without its parenthesis.
 fn short_label(variant: &str) -> String {
     let v = variant.split(" (").next().unwrap_or(variant);
-    v.replace("f32x8, ", "").replace(" polygons", "")
+    v.replace("f32x8, ", "").replace(" polygons", "").replace("central differences, step ", "step ")
 }
 
 #[cfg(test)]

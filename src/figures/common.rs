@@ -1,8 +1,12 @@
 //! What the figures share: one palette (so N, L, R, V and H have the same colour in every
-//! diagram), text styles, and helpers that place rendered panels on a canvas.
+//! diagram), text styles, and helpers that place rendered panels on a canvas and draw over
+//! them at world positions.
 
 use super::{Figure, Lang, Options, Tr};
-use crate::draw::{Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, TextStyle, caption_height};
+use crate::camera::Camera;
+use crate::draw::{
+    Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, TextStyle, caption_height, measure,
+};
 use crate::error::{Error, Result};
 use crate::lighting::{Emitter, Light, Material, Rgb};
 use crate::render::{Layer, render, render_layers};
@@ -214,4 +218,51 @@ pub fn legend_strip(canvas: &mut Canvas, rect: Rect, entries: &[(String, Stroke)
         canvas.text(Point::from_xy(x + sample + gap, y), label, &style, Anchor::MIDDLE_LEFT);
         x += sample + gap + w + spacing;
     }
+}
+
+/// Maps world points onto the panel `rect` exactly as the render of `scene` there does
+///.
+pub struct Projector {
+    camera: Camera,
+    rect: Rect,
+    device: (f64, f64),
+}
+
+impl Projector {
+    /// The mapping for `scene` rendered into `rect` at the options' scale.
+    pub fn new(scene: &Scene, rect: Rect, options: &Options) -> Projector {
+        let (w, h) = device_size(rect, options);
+        Projector { camera: scene.camera, rect, device: (f64::from(w), f64::from(h)) }
+    }
+
+    /// The canvas point of world point `p` (NaN behind a perspective eye).
+    pub fn at(&self, p: DVec3) -> Point {
+        let (w, h) = self.device;
+        match self.camera.project(p, w, h) {
+            Some(px) => Point::from_xy(
+                self.rect.left + (px.x / w) as f32 * self.rect.width(),
+                self.rect.top + (px.y / h) as f32 * self.rect.height(),
+            ),
+            None => Point::from_xy(f32::NAN, f32::NAN),
+        }
+    }
+}
+
+/// A label over the render, on a light box so it reads on any shade; `anchor` is one of
+/// the vertically centred ones.
+pub fn tag(c: &mut Canvas, at: Point, text: &str, color: Color, anchor: Anchor) {
+    let style = label_style().with_color(color);
+    let m = measure(text, &style);
+    let (w, h) = (m.width, m.height());
+    let left = match anchor.h {
+        HAlign::Left => at.x,
+        HAlign::Center => at.x - w / 2.0,
+        HAlign::Right => at.x - w,
+    };
+    let top = at.y - (m.ascent - m.middle);
+    c.fill_rect(
+        Rect::from_xywh(left - 4.0, top - 2.0, w + 8.0, h + 4.0),
+        Color::from_rgba8(255, 255, 255, 210),
+    );
+    c.text(at, text, &style, anchor);
 }

@@ -4,12 +4,10 @@
 //! points the normal N shows why one faces the light (N·L near 1) and one does not
 //! (N·L < 0: ambient only). No specular term: I = k_a·I_a + k_d·I_0·max(0, N·L).
 
-use super::common::{
-    COLOR_L, COLOR_N, canvas, device_size, draw_render, label_style, note_style, panel_title,
-};
+use super::common::{COLOR_L, COLOR_N, Projector, canvas, draw_render, note_style, panel_title, tag};
 use super::{Figure, Options, Tr, tr};
 use crate::camera::{Camera, Projection};
-use crate::draw::{Anchor, ArrowStyle, Canvas, Color, HAlign, Point, Rect, Stroke, measure};
+use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Emitter, Light, Material, Rgb, SpecularModel};
 use crate::scene::{Object, Scene, Shading};
@@ -118,34 +116,6 @@ fn rays(hf: &Heightfield) -> Vec<(DVec3, DVec3)> {
     TARGETS.iter().map(|&t| on_surface(hf, t)).map(|p| (p - ARROW_LENGTH * light_direction(), p)).collect()
 }
 
-/// Maps world points onto the panel `rect` exactly as the render of `scene` there does
-/// (shared with figures 6 and 7).
-pub(super) struct Projector {
-    camera: Camera,
-    rect: Rect,
-    device: (f64, f64),
-}
-
-impl Projector {
-    /// The mapping for `scene` rendered into `rect` at the options' scale.
-    pub(super) fn new(scene: &Scene, rect: Rect, options: &Options) -> Projector {
-        let (w, h) = device_size(rect, options);
-        Projector { camera: scene.camera, rect, device: (f64::from(w), f64::from(h)) }
-    }
-
-    /// The canvas point of world point `p` (NaN behind a perspective eye).
-    pub(super) fn at(&self, p: DVec3) -> Point {
-        let (w, h) = self.device;
-        match self.camera.project(p, w, h) {
-            Some(px) => Point::from_xy(
-                self.rect.left + (px.x / w) as f32 * self.rect.width(),
-                self.rect.top + (px.y / h) as f32 * self.rect.height(),
-            ),
-            None => Point::from_xy(f32::NAN, f32::NAN),
-        }
-    }
-}
-
 fn build(options: &Options) -> Result<Canvas> {
     let (margin, title_h, note_h) = (12.0, 30.0, 30.0);
     let (w, h) = (PANEL.0 + 2.0 * margin, PANEL.1 + title_h + note_h + 2.0 * margin);
@@ -186,25 +156,6 @@ fn build(options: &Options) -> Result<Canvas> {
     let note_at = Point::from_xy(w / 2.0, panel.bottom + note_h / 2.0 + 2.0);
     c.text(note_at, FORMULA.get(lang), &note_style().with_color(super::common::INK), Anchor::CENTER);
     Ok(c)
-}
-
-/// A label over the render, on a light box so it reads on any shade; `anchor` is one of
-/// the vertically centred ones.
-pub(super) fn tag(c: &mut Canvas, at: Point, text: &str, color: Color, anchor: Anchor) {
-    let style = label_style().with_color(color);
-    let m = measure(text, &style);
-    let (w, h) = (m.width, m.height());
-    let left = match anchor.h {
-        HAlign::Left => at.x,
-        HAlign::Center => at.x - w / 2.0,
-        HAlign::Right => at.x - w,
-    };
-    let top = at.y - (m.ascent - m.middle);
-    c.fill_rect(
-        Rect::from_xywh(left - 4.0, top - 2.0, w + 8.0, h + 4.0),
-        Color::from_rgba8(255, 255, 255, 210),
-    );
-    c.text(at, text, &style, anchor);
 }
 
 /// Draws the normal at (x, y) with a dot at its foot; returns N·L there.
@@ -277,7 +228,7 @@ mod tests {
     fn labels_are_clear_and_inside() {
         for lang in [Lang::En, Lang::Ru] {
             let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::fig02_vectors::checks::assert_labels_clear_of_arrows(&c);
+            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
             assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
             assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
         }

@@ -10,7 +10,7 @@ use super::common::{
     COLOR_L, COLOR_N, GREY, INK, SERIES, canvas, draw_render, label_style, legend_strip, note_style,
     panel_title,
 };
-use super::fig05_directional_light::{Projector, tag};
+use super::common::{Projector, tag};
 use super::{Figure, Options, Tr, tr};
 use crate::camera::{Camera, Projection};
 use crate::draw::{Anchor, AngleStyle, ArrowStyle, Axis, Canvas, Plot, Point, Rect, Stroke};
@@ -265,7 +265,7 @@ mod tests {
     fn labels_are_clear_and_inside() {
         for lang in [Lang::En, Lang::Ru] {
             let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::fig02_vectors::checks::assert_labels_clear_of_arrows(&c);
+            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
             assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
             assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
         }

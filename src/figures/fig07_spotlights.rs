@@ -6,7 +6,7 @@
 //! θ_outer, a ray at angle θ, and the lobe cos^α θ cut off at θ_outer.
 
 use super::common::{GREY, INK, canvas, draw_render, label_style, note_style, panel_title, rgb};
-use super::fig05_directional_light::{Projector, tag};
+use super::common::{Projector, tag};
 use super::{Figure, Options, Tr, tr};
 use crate::camera::{Camera, Projection};
 use crate::draw::{Anchor, AngleStyle, ArrowStyle, Canvas, Color, Point, Rect, Stroke};
@@ -416,7 +416,7 @@ mod tests {
     fn labels_are_clear_and_inside() {
         for lang in [Lang::En, Lang::Ru] {
             let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::fig02_vectors::checks::assert_labels_clear_of_arrows(&c);
+            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
             assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
             assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
         }

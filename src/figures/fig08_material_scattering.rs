@@ -5,7 +5,7 @@
 //! The specular lobes are the shader's own [`specular_factor`].
 
 use super::common::{COLOR_L, COLOR_N, COLOR_R, SERIES, canvas, label_style, note_style, rgb};
-use super::fig02_vectors::{Diagram, Surface, label_beyond, unit, vector_style, vectors};
+use super::diagram::{Diagram, Surface, label_beyond, unit, vector_style, vectors};
 use super::{Figure, Options, Tr, tr};
 use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, PolarPlot, Stroke, measure};
 use crate::error::Result;
@@ -152,8 +152,8 @@ fn legend(canvas: &mut Canvas, top: f32, rows: &[Vec<Entry>]) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fig02_vectors::L_DEG;
-    use super::super::fig02_vectors::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::L_DEG;
+    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
     use super::*;
     use crate::figures::Lang;
 

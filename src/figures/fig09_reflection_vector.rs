@@ -6,9 +6,7 @@
 //! The scene (surface, L, V) is the one of figures 2 and 13.
 
 use super::common::{COLOR_L, COLOR_N, COLOR_R, COLOR_V, canvas, label_style, rgb};
-use super::fig02_vectors::{
-    Diagram, HELPER, Surface, UNIT, label_beyond, notes, unit, vector_style, vectors,
-};
+use super::diagram::{Diagram, HELPER, Surface, UNIT, label_beyond, notes, unit, vector_style, vectors};
 use super::{Figure, Options, Tr, tr};
 use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, Stroke};
 use crate::error::Result;
@@ -107,7 +105,7 @@ fn right_angle(canvas: &mut Canvas, at: Point, size: f32) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fig02_vectors::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
     use super::*;
     use crate::figures::Lang;
 

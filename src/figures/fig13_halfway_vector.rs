@@ -6,7 +6,7 @@
 //! The scene (surface, L, V) is the one of figures 2 and 9.
 
 use super::common::{COLOR_H, COLOR_L, COLOR_N, COLOR_R, COLOR_V, canvas};
-use super::fig02_vectors::{
+use super::diagram::{
     Diagram, HELPER, ORIGIN, SIZE, Surface, UNIT, label_beyond, notes, unit, vector_style, vectors,
 };
 use super::{Figure, Options, Tr, tr};
@@ -73,8 +73,8 @@ fn build(options: &Options) -> Result<Canvas> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fig02_vectors::checks::{assert_labels_clear_of_arrows, has_arrow_to};
-    use super::super::fig02_vectors::degrees_between;
+    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::degrees_between;
     use super::*;
     use crate::figures::Lang;
 
