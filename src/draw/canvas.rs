@@ -177,6 +177,38 @@ impl Canvas {
         pairs
     }
 
+    /// Every label whose box, grown by 2 units, an arrow's shaft passes through (sampled
+    /// every 0.25 units along the arrow), with that arrow's tail and tip.
+    #[must_use]
+    pub fn labels_on_arrows(&self) -> Vec<(TextBox<'_>, Point, Point)> {
+        let arrows: Vec<(Point, Point)> = self
+            .drawn()
+            .iter()
+            .filter_map(|d| match d {
+                Drawn::Arrow { tail, tip, .. } => Some((*tail, *tip)),
+                _ => None,
+            })
+            .collect();
+        let crosses = |a: Point, b: Point, r: &Rect| {
+            let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+            let n = (len / 0.25).ceil().max(1.0) as usize;
+            (0..=n).any(|i| {
+                let t = i as f32 / n as f32;
+                r.contains(Point::from_xy(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t))
+            })
+        };
+        let mut hits = Vec::new();
+        for t in self.text_boxes() {
+            let grown = t.bounds.outset(2.0);
+            for &(a, b) in &arrows {
+                if crosses(a, b, &grown) {
+                    hits.push((t, a, b));
+                }
+            }
+        }
+        hits
+    }
+
     /// Every record that sticks out of the canvas by more than 0.01 logical units.
     #[must_use]
     pub fn out_of_bounds(&self) -> Vec<&Drawn> {

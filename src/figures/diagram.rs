@@ -236,38 +236,12 @@ pub(super) fn key(canvas: &mut Canvas, top_right: Point, lines: &[Tr], options: 
 /// Test helpers the vector diagrams share.
 #[cfg(test)]
 pub(super) mod checks {
-    use crate::draw::{Canvas, Drawn, Point, Rect};
-
-    /// Whether the segment a–b passes through `r` (sampled every 0.25 units).
-    fn crosses(a: Point, b: Point, r: &Rect) -> bool {
-        let len = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
-        let n = (len / 0.25).ceil().max(1.0) as usize;
-        (0..=n).any(|i| {
-            let t = i as f32 / n as f32;
-            r.contains(Point::from_xy(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t))
-        })
-    }
+    use crate::draw::{Canvas, Drawn, Point};
 
     /// Panics when a label's box (grown by 2 units) touches an arrow's shaft.
     pub fn assert_labels_clear_of_arrows(canvas: &Canvas) {
-        let arrows: Vec<(Point, Point)> = canvas
-            .drawn()
-            .iter()
-            .filter_map(|d| match d {
-                Drawn::Arrow { tail, tip, .. } => Some((*tail, *tip)),
-                _ => None,
-            })
-            .collect();
-        for t in canvas.text_boxes() {
-            let grown = t.bounds.outset(2.0);
-            for &(a, b) in &arrows {
-                assert!(
-                    !crosses(a, b, &grown),
-                    "label {:?} at {:?} lies on the arrow {a:?} → {b:?}",
-                    t.text,
-                    t.bounds
-                );
-            }
+        if let Some((t, a, b)) = canvas.labels_on_arrows().first() {
+            panic!("label {:?} at {:?} lies on the arrow {a:?} → {b:?}", t.text, t.bounds);
         }
     }
 

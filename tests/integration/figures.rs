@@ -135,7 +135,7 @@ fn the_comparison_fails_when_a_figure_changes() {
 }
 
 #[test]
-fn no_figure_has_overlapping_or_clipped_labels() {
+fn no_figure_has_overlapping_or_clipped_labels_or_labels_on_arrows() {
     for lang in [Lang::En, Lang::Ru] {
         for figure in registry() {
             let canvas = (figure.build)(&Options { lang, ..Options::default() }).unwrap();
@@ -147,6 +147,12 @@ fn no_figure_has_overlapping_or_clipped_labels() {
             assert!(overlaps.is_empty(), "{} ({lang:?}): overlapping labels {overlaps:?}", figure.id);
             let outside = canvas.out_of_bounds();
             assert!(outside.is_empty(), "{} ({lang:?}): drawn outside the canvas: {outside:?}", figure.id);
+            let on_arrows: Vec<String> = canvas
+                .labels_on_arrows()
+                .iter()
+                .map(|(t, a, b)| format!("{:?} on {a:?} → {b:?}", t.text))
+                .collect();
+            assert!(on_arrows.is_empty(), "{} ({lang:?}): labels on arrows: {on_arrows:?}", figure.id);
         }
     }
 }
