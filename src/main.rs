@@ -192,7 +192,8 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
                 None => "computed".to_owned(),
                 Some(note) => format!("partly computed: {}", note.en),
             };
-            println!("{:<28} fig. {:>2}  {status}\n    {}", f.id, f.number, f.caption.en);
+            let caption = f.caption.en.replace('$', "");
+            println!("{:<28} fig. {:>2}  {status}\n    {caption}", f.id, f.number);
         }
         return Ok(());
     }

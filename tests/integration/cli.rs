@@ -153,3 +153,37 @@ fn help_explains() {
         assert!(help.contains(w), "render --help lacks {w}:\n{help}");
     }
 }
+
+#[test]
+fn figures_list_says_what_cannot_be_computed() {
+    let o = phongfig(&["figures", "--list"]);
+    assert!(o.status.success());
+    let list = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(list.lines().filter(|l| l.starts_with("fig")).count(), 14, "{list}");
+    let fig01 = list.lines().find(|l| l.starts_with("fig01")).unwrap();
+    assert!(fig01.contains("photograph") && fig01.contains("cannot be computed"), "{fig01}");
+    assert!(!list.contains('$'), "raw markup in --list:\n{list}");
+}
+
+#[test]
+fn figures_only_writes_the_chosen_figures_in_both_languages() {
+    let dir = Scratch::new("figs");
+    let out = dir.0.to_str().unwrap();
+    let o = phongfig(&[
+        "figures",
+        "--only",
+        "fig04-angular-falloff,fig13-halfway-vector",
+        "--lang",
+        "all",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(dir.files(), ["fig04-angular-falloff.png", "fig13-halfway-vector.png", "ru"]);
+    let ru: Vec<_> = std::fs::read_dir(dir.path("ru")).unwrap().collect();
+    assert_eq!(ru.len(), 2);
+    let o = phongfig(&["figures", "--only", "fig99-nope", "--out", out]);
+    assert!(!o.status.success() && stderr(&o).contains("fig99-nope"), "{}", stderr(&o));
+    let o = phongfig(&["figures", "--scale", "100", "--out", out]);
+    assert!(!o.status.success());
+}

@@ -158,6 +158,15 @@ fn no_figure_has_overlapping_or_clipped_labels_or_labels_on_arrows() {
 }
 
 #[test]
+fn every_figure_is_byte_identical_from_run_to_run() {
+    for figure in registry() {
+        let once = figure.render(&Options::default()).unwrap();
+        let again = figure.render(&Options::default()).unwrap();
+        assert!(once.data() == again.data(), "{} differs between two runs", figure.id);
+    }
+}
+
+#[test]
 fn figures_scale_for_print() {
     let figure = &registry()[0];
     let one = figure.render(&Options::default()).unwrap();
