@@ -198,6 +198,30 @@ pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Resu
     Ok(out.into_pixmap())
 }
 
+/// A canvas with two titled panels side by side, `left` and `right` logical units in size
+/// (tops aligned), and a strip of `note_height` under them. Returns the canvas and the two
+/// panels' rectangles.
+///
+/// # Errors
+/// [`Error::TooLarge`] when the scale makes it too large to allocate.
+pub fn two_panels(
+    left: (f32, f32),
+    right: (f32, f32),
+    titles: [Tr; 2],
+    note_height: f32,
+    options: &Options,
+) -> Result<(Canvas, Rect, Rect)> {
+    let (margin, gap, title_h) = (12.0, 28.0, 30.0);
+    let w = 2.0 * margin + left.0 + gap + right.0;
+    let h = 2.0 * margin + title_h + left.1.max(right.1) + note_height;
+    let mut c = canvas(w, h, options)?;
+    let l = Rect::from_xywh(margin, margin + title_h, left.0, left.1);
+    let r = Rect::from_xywh(l.right + gap, l.top, right.0, right.1);
+    panel_title(&mut c, Rect::from_xywh(l.left, margin, l.width(), title_h), titles[0], options);
+    panel_title(&mut c, Rect::from_xywh(r.left, margin, r.width(), title_h), titles[1], options);
+    Ok((c, l, r))
+}
+
 /// A panel title in the options' language, centred in `rect`.
 pub fn panel_title(canvas: &mut Canvas, rect: Rect, title: Tr, options: &Options) {
     canvas.text(rect.center(), title.get(options.lang), &title_style(), crate::draw::Anchor::CENTER);

@@ -7,8 +7,7 @@
 //! (plus the dim ambient term).
 
 use super::common::{
-    COLOR_L, COLOR_N, GREY, INK, SERIES, canvas, draw_render, label_style, legend_strip, note_style,
-    panel_title,
+    COLOR_L, COLOR_N, GREY, INK, SERIES, draw_render, label_style, legend_strip, note_style, two_panels,
 };
 use super::common::{Projector, tag};
 use super::{Figure, Options, Tr, tr};
@@ -114,14 +113,8 @@ fn ray_targets() -> Vec<DVec3> {
 }
 
 fn build(options: &Options) -> Result<Canvas> {
-    let (margin, gap, title_h, note_h) = (12.0, 28.0, 30.0, 46.0);
-    let w = 2.0 * margin + RENDER.0 + gap + PLOT.0;
-    let h = 2.0 * margin + title_h + RENDER.1 + note_h;
-    let mut c = canvas(w, h, options)?;
-    let left = Rect::from_xywh(margin, margin + title_h, RENDER.0, RENDER.1);
-    let right = Rect::from_xywh(left.right + gap, left.top, PLOT.0, PLOT.1);
-    panel_title(&mut c, Rect::from_xywh(left.left, margin, left.width(), title_h), RENDER_TITLE, options);
-    panel_title(&mut c, Rect::from_xywh(right.left, margin, right.width(), title_h), PLOT_TITLE, options);
+    let note_h = 46.0;
+    let (mut c, left, right) = two_panels(RENDER, PLOT, [RENDER_TITLE, PLOT_TITLE], note_h, options)?;
     let scene = scene();
     draw_render(&mut c, &scene, left, SAMPLES, options)?;
     overlay(&mut c, &Projector::new(&scene, left, options));

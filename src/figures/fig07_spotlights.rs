@@ -5,7 +5,7 @@
 //! the render's camera. Beside it, one spot in side view: the axis D, the outer angle
 //! θ_outer, a ray at angle θ, and the lobe cos^α θ cut off at θ_outer.
 
-use super::common::{GREY, INK, canvas, draw_render, label_style, note_style, panel_title, rgb};
+use super::common::{GREY, INK, draw_render, label_style, note_style, rgb, two_panels};
 use super::common::{Projector, tag};
 use super::{Figure, Options, Tr, tr};
 use crate::camera::{Camera, Projection};
@@ -155,14 +155,8 @@ pub fn scene() -> Scene {
 }
 
 fn build(options: &Options) -> Result<Canvas> {
-    let (margin, gap, title_h, note_h) = (12.0, 28.0, 30.0, 34.0);
-    let w = 2.0 * margin + RENDER.0 + gap + SIDE.0;
-    let h = 2.0 * margin + title_h + RENDER.1 + note_h;
-    let mut c = canvas(w, h, options)?;
-    let left = Rect::from_xywh(margin, margin + title_h, RENDER.0, RENDER.1);
-    let right = Rect::from_xywh(left.right + gap, left.top, SIDE.0, SIDE.1);
-    panel_title(&mut c, Rect::from_xywh(left.left, margin, left.width(), title_h), RENDER_TITLE, options);
-    panel_title(&mut c, Rect::from_xywh(right.left, margin, right.width(), title_h), SIDE_TITLE, options);
+    let note_h = 34.0;
+    let (mut c, left, right) = two_panels(RENDER, SIDE, [RENDER_TITLE, SIDE_TITLE], note_h, options)?;
     let scene = scene();
     draw_render(&mut c, &scene, left, SAMPLES, options)?;
     let proj = Projector::new(&scene, left, options);
