@@ -3,7 +3,7 @@
 //!
 //! # The reference
 //! The f64 model ([`crate::lighting::shade`]) at 16 × 16 regular samples per pixel, and at
-//! the silhouette the disc's exact share of the pixel ([`coverage::disc_rect_area`]) times
+//! the silhouette the disc's exact share of the pixel ([`crate::render::coverage::disc_rect_area`]) times
 //! the mean of the samples that fall inside it. Regular samples alone would misjudge
 //! coverage by up to 1/32 of a pixel where the outline runs along a sample row (8 levels);
 //! the exact area removes that. Its own error is measured, not assumed: [`run`] renders it

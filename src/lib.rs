@@ -20,12 +20,12 @@
 //! ```
 //!
 //! # Modules
-//! - [`bench`]: speed against error of every way of computing an image.
+//! - [`mod@bench`]: speed against error of every way of computing an image.
 //! - [`lighting`]: the model as pure math (materials, lights, terms, `shade`).
 //! - [`color`]: clamping and sRGB encoding.
 //! - [`surface`]: analytic sphere, polygonal sphere, heightfield.
 //! - [`camera`]: orthographic and perspective views.
-//! - [`render`]: supersampled, parallel, per-pixel rendering to a pixmap.
+//! - [`mod@render`]: supersampled, parallel, per-pixel rendering to a pixmap.
 //! - [`scene`]: scene files (TOML), validated into domain types.
 //! - [`draw`]: text, shapes, plots and layout on tiny-skia.
 //! - [`figures`]: the lecture's figures and their registry.

@@ -1,7 +1,7 @@
 //! The lecture's figures, one module each, and the registry that lists them.
 //!
 //! A figure's module says what the figure shows: which scene is rendered (through the same
-//! [`crate::render`] path as `phongfig render`), which vectors and curves are drawn, and its
+//! [`mod@crate::render`] path as `phongfig render`), which vectors and curves are drawn, and its
 //! labels in English and Russian. [`common`] holds the shared palette, text styles and
 //! helpers that put rendered panels onto a [`Canvas`].
 

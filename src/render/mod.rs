@@ -5,7 +5,7 @@
 //! coordinates, so the bytes are the same whatever the thread count.
 //!
 //! Where lighting is evaluated on a polygonal sphere — per face (flat), per vertex
-//! (Gouraud) or per pixel (Phong) — is decided here, in [`Prepared::shade_hit`], and
+//! (Gouraud) or per pixel (Phong) — is decided here, in `Prepared::shade_hit`, and
 //! nowhere else. Work the scene does not need is not done: per-face and per-vertex terms are
 //! computed once before the pixel loop, and the lighting model skips terms whose
 //! coefficients are zero.

@@ -1,7 +1,7 @@
 //! A scene: checked domain types the renderer takes as they are.
 //!
 //! [`Scene::from_toml`] parses and validates a scene file completely first (the
-//! [`file`] module), so the renderer never meets a value it must guess about.
+//! [`mod@file`] module), so the renderer never meets a value it must guess about.
 
 pub mod file;
 
