@@ -213,17 +213,14 @@ impl<'a> Plan<'a> {
         covered: &mut [f32],
         mut edges: Option<&mut Vec<u32>>,
     ) {
-        let w = self.scene.image.width as usize;
-        let aspect_u = |u: f64| u * f64::from(self.scene.image.width) * self.step[0];
-        let x0 = aspect_u(u0);
+        let x0 = u0 * f64::from(self.scene.image.width) * self.step[0];
         let y = v * f64::from(self.scene.image.height) * self.step[1];
         let (lo, hi) = self.span(x0, y);
         let mut i = lo;
         while i < hi {
             let lanes = (hi - i).min(8);
             let x_first = x0 + i as f64 * self.step[0];
-            let x = f32x8::splat(x_first as f32) + LANES * f32x8::splat(self.step[0] as f32);
-            let block = self.block(x, x_first, y, edges.as_deref_mut().map(|e| (e, i as u32)));
+            let block = self.block(x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
             if let Some((colour, hit)) = block {
                 let [r, g, b] = colour.map(|c| (c * f32x8::splat(weight)).to_array());
                 let cover = hit.select(f32x8::splat(weight), f32x8::ZERO).to_array();
@@ -237,7 +234,6 @@ impl<'a> Plan<'a> {
             }
             i += 8;
         }
-        let _ = w;
     }
 
     /// The pixel span [lo, hi) of a row that any sphere can cover (all of it in perspective).
@@ -267,24 +263,27 @@ impl<'a> Plan<'a> {
     /// In coverage mode, lanes near a silhouette are listed in `edges` instead.
     fn block(
         &self,
-        x: f32x8,
         x_first: f64,
         y: f64,
-        mut edges: Option<(&mut Vec<u32>, u32)>,
+        mut edges: Option<(&mut Vec<u32>, u32, usize)>,
     ) -> Option<([f32x8; 3], f32x8)> {
         let mut best = f32x8::splat(f32::INFINITY);
         let mut colour = [f32x8::ZERO; 3];
         let mut any = false;
         for s in &self.spheres {
             let hit = match self.camera.projection {
-                Projection::Orthographic { .. } => orthographic_hit(s, x, x_first, y, self.step[0]),
-                Projection::Perspective { .. } => perspective_hit(s, x, y as f32),
+                Projection::Orthographic { .. } => orthographic_hit(s, x_first, y, self.step[0]),
+                Projection::Perspective { .. } => {
+                    let x = f32x8::splat(x_first as f32) + LANES * f32x8::splat(self.step[0] as f32);
+                    perspective_hit(s, x, y as f32)
+                }
             };
             let Some(hit) = hit else { continue };
-            if let Some((list, first)) = edges.as_mut() {
-                // Within half a pixel diagonal of the outline: (r − h)² ≤ d² ≤ (r + h)².
+            if let Some((list, first, lanes)) = edges.as_mut() {
+                // Within half a pixel diagonal of the outline: (r − h)² ≤ d² ≤ (r + h)²; only
+                // the lanes that are pixels of the row (the last block may be short).
                 let band = hit.d2.simd_ge(f32x8::splat(s.band[0])) & hit.d2.simd_le(f32x8::splat(s.band[1]));
-                let mut bits = band.to_bitmask();
+                let mut bits = band.to_bitmask() & ((1u32 << *lanes) - 1);
                 while bits != 0 {
                     list.push(*first + bits.trailing_zeros());
                     bits &= bits - 1;
@@ -401,25 +400,24 @@ impl<'a> Plan<'a> {
             if cov <= 0.0 {
                 continue;
             }
-            let mut sum = DVec3::ZERO;
-            let mut count = 0;
+            let (mut sum, mut depth, mut count) = (DVec3::ZERO, 0.0, 0);
             for q in 0..16 {
                 let (a, b) = (f64::from(q % 4) + 0.5, f64::from(q / 4) + 0.5);
                 let (px, py) = (px0 + a / 4.0, py0 + 1.0 - b / 4.0);
-                if let Some(c) = self.shade_exact(s, (px - cx) * sx, (py - cy) * sy, &lighting) {
-                    sum += c;
-                    count += 1;
+                if let Some((c, d)) = self.shade_exact(s, (px - cx) * sx, (py - cy) * sy, &lighting) {
+                    (sum, depth, count) = (sum + c, depth + d, count + 1);
                 }
             }
             if count == 0 {
                 // No sub-sample inside: the disc point nearest the pixel centre.
                 let (dx, dy) = (px0 + 0.5 - cx, py0 + 0.5 - cy);
                 let k = (r * (1.0 - 1e-9)) / dx.hypot(dy).max(f64::MIN_POSITIVE);
-                sum = self.shade_exact(s, dx * k * sx, dy * k * sx, &lighting).unwrap_or(DVec3::ZERO);
-                count = 1;
+                let Some((c, d)) = self.shade_exact(s, dx * k * sx, dy * k * sy, &lighting) else { continue };
+                (sum, depth, count) = (c, d, 1);
             }
-            let depth = -s.c.z - s.radius;
-            layers.push((depth, cov, sum / f64::from(count)));
+            // Layers are ordered by their depth here, not by the spheres' nearest points.
+            let n = f64::from(count);
+            layers.push((depth / n, cov, sum / n));
         }
         layers.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (mut colour, mut left) = (DVec3::ZERO, 1.0);
@@ -430,16 +428,24 @@ impl<'a> Plan<'a> {
         colour + left * self.scene.background
     }
 
-    /// The f64 model at offset (dx, dy) from a sphere's centre on the image plane, if inside.
-    fn shade_exact(&self, s: &SphereF, dx: f64, dy: f64, lighting: &Lighting) -> Option<DVec3> {
+    /// The f64 model and the hit's depth (along the view, from the image plane) at offset
+    /// (dx, dy) from a sphere's centre on the image plane, if the sample hits it in front of
+    /// the image plane (the far side when the eye is inside).
+    fn shade_exact(&self, s: &SphereF, dx: f64, dy: f64, lighting: &Lighting) -> Option<(DVec3, f64)> {
         let z2 = s.radius * s.radius - dx * dx - dy * dy;
         if z2 < 0.0 {
             return None;
         }
         let cam = &self.camera;
-        let offset = dx * cam.right + dy * cam.up - z2.sqrt() * cam.forward;
+        let centre = -s.c.z;
+        let z = if centre - z2.sqrt() > 0.0 { z2.sqrt() } else { -z2.sqrt() };
+        if centre - z <= 0.0 {
+            return None;
+        }
+        let offset = dx * cam.right + dy * cam.up - z * cam.forward;
         let N = offset / s.radius;
-        Some(shade(s.center + offset, N.normalize(), -cam.forward, &s.material, lighting).total())
+        let colour = shade(s.center + offset, N.normalize(), -cam.forward, &s.material, lighting).total();
+        Some((colour, centre - z))
     }
 
     /// Adds the background's share, clamps and encodes a row; pixels no sample hit are the
@@ -560,8 +566,10 @@ struct Hit8 {
     V: V3,
 }
 
-/// Orthographic: the sample at image-plane (x, y) hits where (x − c_x)² + (y − c_y)² ≤ r².
-fn orthographic_hit(s: &SphereF, _x: f32x8, x_first: f64, y: f64, step: f64) -> Option<Hit8> {
+/// Orthographic: the sample at image-plane (x, y) hits where (x − c_x)² + (y − c_y)² ≤ r²,
+/// at the near crossing if it is in front of the image plane, else at the far one (the eye
+/// inside the sphere), as [`crate::surface::Sphere::intersect`] does.
+fn orthographic_hit(s: &SphereF, x_first: f64, y: f64, step: f64) -> Option<Hit8> {
     let dy = (y - s.c.y) as f32;
     let r = s.r;
     if dy.abs() > r * 1.0001 + step as f32 * 2.0 {
@@ -572,17 +580,23 @@ fn orthographic_hit(s: &SphereF, _x: f32x8, x_first: f64, y: f64, step: f64) -> 
     let dy = f32x8::splat(dy);
     let d2 = dx * dx + dy * dy;
     let r2 = f32x8::splat(r * r);
-    let mask = d2.simd_le(r2);
     let z = (r2 - d2).max(f32x8::ZERO).sqrt();
+    // Distances along the view from the image plane to the near and far crossings.
+    let centre = f32x8::splat(-s.c.z as f32);
+    let (near, far) = (centre - z, centre + z);
+    let front = near.simd_gt(f32x8::ZERO);
+    // No early return when no lane hits: coverage mode needs d² of lanes just outside.
+    let mask = d2.simd_le(r2) & (front | far.simd_gt(f32x8::ZERO));
+    let z = front.select(z, -z);
     let inv_r = f32x8::splat(1.0 / r);
     let N = V3 { x: dx * inv_r, y: dy * inv_r, z: z * inv_r };
     let P = V3 { x: dx, y: dy, z };
-    let depth = f32x8::splat(-s.c.z as f32) - z;
-    Some(Hit8 { mask, depth, d2, N, P, V: V3::splat([0.0, 0.0, 1.0]) })
+    Some(Hit8 { mask, depth: front.select(near, far), d2, N, P, V: V3::splat([0.0, 0.0, 1.0]) })
 }
 
 /// Perspective: rays from the eye through image-plane (x, y) at unit distance, the stable
-/// quadratic (disc = r² − |perp|²) in the sphere's frame.
+/// quadratic (disc = r² − |perp|²) in the sphere's frame; the near crossing if it is in
+/// front of the eye, else the far one.
 fn perspective_hit(s: &SphereF, x: f32x8, y: f32) -> Option<Hit8> {
     let y = f32x8::splat(y);
     let len = (x * x + y * y + f32x8::ONE).sqrt();
@@ -595,15 +609,17 @@ fn perspective_hit(s: &SphereF, x: f32x8, y: f32) -> Option<Hit8> {
     let p2 = perp.dot(&perp);
     let disc = r2 - p2;
     let sq = disc.max(f32x8::ZERO).sqrt();
-    let t = -b - sq;
-    let mask = disc.simd_ge(f32x8::ZERO) & t.simd_gt(f32x8::ZERO);
+    let (near, far) = (-b - sq, -b + sq);
+    let front = near.simd_gt(f32x8::ZERO);
+    let mask = disc.simd_ge(f32x8::ZERO) & (front | far.simd_gt(f32x8::ZERO));
     if mask.none() {
         return None;
     }
+    let sq = front.select(sq, -sq);
     let P = perp.sub(&d.scale(sq));
     let N = P.scale(f32x8::splat(1.0 / s.r));
     let V = d.scale(f32x8::splat(-1.0));
-    Some(Hit8 { mask, depth: t, d2: p2, N, P, V })
+    Some(Hit8 { mask, depth: front.select(near, far), d2: p2, N, P, V })
 }
 
 /// x^α for x ≥ 0 with 0^0 = 1, by the chosen method.

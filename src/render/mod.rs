@@ -55,30 +55,77 @@ pub struct LinearImage {
 /// # Errors
 /// [`crate::Error::TooLarge`] when the image settings are over the pixel budget, and
 /// [`crate::Error::Invalid`] for coverage antialiasing on a scene that is not made of
-/// analytic spheres seen orthographically.
+/// analytic spheres seen orthographically at one sample per pixel.
 pub fn render(scene: &Scene) -> Result<Pixmap> {
-    let s = scene.image;
-    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
-    if fast::supports(scene) {
-        return Ok(pixmap(fast::render_rgba(scene, fast::FastOptions::default()), s.width, s.height));
-    }
-    Ok(encode(&render_linear(scene, &[Layer::Total])?[0], s.encoding))
+    Ok(render_layers(scene, &[Layer::Total])?.remove(0))
 }
 
 /// Renders several layers (the total and terms alone). On the fast path each term is a
 /// render of the scene with every material reduced to that term ([`Material::only`]);
-/// otherwise all layers come from one pass of the f64 path.
+/// otherwise all layers come from one pass of the f64 path, encoded row by row (4 bytes
+/// per pixel and layer are all that is kept).
 ///
 /// [`Material::only`]: crate::lighting::Material::only
 ///
 /// # Errors
 /// As [`render`].
 pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
+    check(scene)?;
+    let s = scene.image;
     if fast::supports(scene) {
-        return layers.iter().map(|&layer| render(&scene_for_layer(scene, layer))).collect();
+        let fast = |layer| fast::render_rgba(&scene_for_layer(scene, layer), fast::FastOptions::default());
+        return Ok(layers.iter().map(|&layer| pixmap(fast(layer), s.width, s.height)).collect());
     }
-    let images = render_linear(scene, layers)?;
-    Ok(images.iter().map(|img| encode(img, scene.image.encoding)).collect())
+    let prepared = Prepared::new(scene);
+    let data = per_row(scene, layers.len(), 4, |j, out| {
+        let row = prepared.row(j, layers);
+        for (px, c) in out.chunks_exact_mut(4).zip(&row) {
+            let [r, g, b] = encode_rgb(*c, s.encoding);
+            px.copy_from_slice(&[r, g, b, 255]);
+        }
+    });
+    Ok(data.into_iter().map(|d| pixmap(d, s.width, s.height)).collect())
+}
+
+/// Refuses what the renderer cannot do: sizes over the budget, and coverage antialiasing
+/// anywhere but on analytic spheres, orthographically, at one sample.
+fn check(scene: &Scene) -> Result<()> {
+    let s = scene.image;
+    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
+    let orthographic = matches!(scene.camera.projection, crate::camera::Projection::Orthographic { .. });
+    if s.antialias == Antialias::Coverage && !(fast::supports(scene) && orthographic && s.samples == 1) {
+        return Err(crate::Error::Invalid {
+            file: "scene".into(),
+            key: "image.antialias".into(),
+            message:
+                "\"coverage\" needs analytic spheres only, an orthographic camera and 1 sample per pixel"
+                    .into(),
+        });
+    }
+    Ok(())
+}
+
+/// Fills `layers` buffers of `width × height × unit` elements, rows in parallel: `fill(j,
+/// out)` writes row j of every layer into `out`, layer after layer. Rows are written in
+/// place, layer-interleaved, and only split into layers when there is more than one.
+fn per_row<T: Copy + Default + Send + Sync>(
+    scene: &Scene,
+    layers: usize,
+    unit: usize,
+    fill: impl Fn(u32, &mut [T]) + Sync,
+) -> Vec<Vec<T>> {
+    let (w, h) = (scene.image.width as usize, scene.image.height as usize);
+    let row = w * unit;
+    let mut data = vec![T::default(); row * layers * h];
+    data.par_chunks_mut(row * layers).enumerate().for_each(|(j, out)| fill(j as u32, out));
+    if layers == 1 {
+        return vec![data];
+    }
+    (0..layers)
+        .map(|l| {
+            data.chunks_exact(row * layers).flat_map(|r| r[l * row..(l + 1) * row].iter().copied()).collect()
+        })
+        .collect()
 }
 
 /// The scene with every material reduced to one term (or unchanged for the total).
@@ -98,14 +145,13 @@ fn pixmap(data: Vec<u8>, width: u32, height: u32) -> Pixmap {
     Pixmap::from_vec(data, size).expect("size matches the data")
 }
 
-/// Renders layers to linear images (supersamples averaged, nothing clamped).
+/// Renders layers to linear images (supersamples averaged, nothing clamped) on the f64 path.
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget.
+/// As [`render`]; coverage antialiasing exists only on the fast path.
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
-    let s = scene.image;
-    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
-    if s.antialias == Antialias::Coverage {
+    check(scene)?;
+    if scene.image.antialias == Antialias::Coverage {
         return Err(crate::Error::Invalid {
             file: "scene".into(),
             key: "image.antialias".into(),
@@ -113,15 +159,9 @@ pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>
         });
     }
     let prepared = Prepared::new(scene);
-    let rows: Vec<Vec<Rgb>> = (0..s.height).into_par_iter().map(|j| prepared.row(j, layers)).collect();
-    let w = s.width as usize;
-    Ok((0..layers.len())
-        .map(|l| LinearImage {
-            width: s.width,
-            height: s.height,
-            pixels: rows.iter().flat_map(|row| row[l * w..(l + 1) * w].iter().copied()).collect(),
-        })
-        .collect())
+    let data = per_row(scene, layers.len(), 1, |j, out| out.copy_from_slice(&prepared.row(j, layers)));
+    let (width, height) = (scene.image.width, scene.image.height);
+    Ok(data.into_iter().map(|pixels| LinearImage { width, height, pixels }).collect())
 }
 
 /// Clamps and encodes a linear image into an opaque pixmap (premultiplied = straight).

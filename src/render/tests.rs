@@ -379,3 +379,70 @@ fn coverage_antialiasing_beats_supersampling_at_silhouettes() {
     scene.image.antialias = crate::scene::Antialias::Coverage;
     assert!(render_linear(&scene, &[Layer::Total]).is_err(), "the f64 path refuses coverage");
 }
+
+#[test]
+fn spheres_behind_or_around_the_eye_look_the_same_on_both_paths() {
+    let m = Material { k_e: Rgb::splat(0.1), k_d: Rgb::splat(0.7), ..Material::default() };
+    let light = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Point { position: DVec3::new(0.0, 0.0, 9.0), attenuation: Attenuation::default() },
+    };
+    let cases = [
+        // Behind the orthographic image plane (the eye is at z = 10).
+        (sphere_object(DVec3::new(0.0, 0.0, 20.0), 1.0, m), Projection::Orthographic { view_height: 2.5 }),
+        // The image plane inside the sphere: the far side shows.
+        (sphere_object(DVec3::new(0.0, 0.0, 10.0), 1.0, m), Projection::Orthographic { view_height: 2.5 }),
+        // The perspective eye inside the sphere.
+        (sphere_object(DVec3::new(0.0, 0.0, 10.5), 3.0, m), Projection::Perspective { fov_y: 0.8 }),
+    ];
+    for (k, (object, projection)) in cases.into_iter().enumerate() {
+        let mut scene = scene_with(vec![object], vec![light], 64);
+        scene.camera =
+            Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y, projection).unwrap();
+        let fast = render(&scene).unwrap();
+        let exact = encode(&render_linear(&scene, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+        let worst = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+        assert!(worst <= 1, "case {k}: {worst} levels apart");
+    }
+}
+
+#[test]
+fn coverage_with_a_silhouette_across_a_short_last_block() {
+    // Widths that leave 7, 5 and 1 pixels in the last 8-pixel block, the sphere across the
+    // right edge: every edge pixel is inside the row.
+    for width in [63, 61, 57] {
+        let m = Material { k_d: Rgb::splat(0.8), ..Material::default() };
+        let mut scene =
+            scene_with(vec![sphere_object(DVec3::new(1.3, 0.0, 0.0), 1.0, m)], vec![head_on_light()], 64);
+        scene.image.width = width;
+        scene.image.antialias = crate::scene::Antialias::Coverage;
+        assert_eq!(render(&scene).unwrap().width(), width);
+    }
+}
+
+#[test]
+fn coverage_orders_overlapping_spheres_by_depth_at_the_pixel() {
+    // A big red sphere whose nearest point is closest, and a small blue one in front of it
+    // where they overlap on screen: the blue one must win at its silhouette.
+    let red = Material { k_e: Rgb::new(1.0, 0.0, 0.0), k_d: Rgb::ZERO, ..Material::default() };
+    let blue = Material { k_e: Rgb::new(0.0, 0.0, 1.0), k_d: Rgb::ZERO, ..Material::default() };
+    let objects = vec![
+        sphere_object(DVec3::new(0.0, 0.0, -10.0), 10.0, red),
+        sphere_object(DVec3::new(10.0, 0.0, -2.0), 1.5, blue),
+    ];
+    let mut scene = scene_with(objects, vec![], 96);
+    scene.camera = Camera::look_at(
+        DVec3::new(0.0, 0.0, 10.0),
+        DVec3::ZERO,
+        DVec3::Y,
+        Projection::Orthographic { view_height: 30.0 },
+    )
+    .unwrap();
+    let mut dense = scene.clone();
+    dense.image.samples = 16;
+    let want = encode(&render_linear(&dense, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+    scene.image.antialias = crate::scene::Antialias::Coverage;
+    let got = render(&scene).unwrap();
+    let worst = got.data().iter().zip(want.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(worst <= 40, "{worst} levels from 16 × 16 supersampling");
+}

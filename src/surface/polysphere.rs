@@ -4,10 +4,13 @@
 //! outline, not the circle.
 //!
 //! Intersection uses convexity: a ray enters a convex polyhedron through the front-facing
-//! face plane it crosses last. Only faces near the point where the ray enters the
-//! circumscribed sphere can be that face, so only those are tested; the hit is then
-//! verified to lie inside the chosen face, which is exact (a point on a face's polygon is on
-//! the polyhedron).
+//! face plane it crosses last. Before it gets there the ray stays outside the ball of radius
+//! d_min (the nearest face plane's distance from the centre), which the polyhedron contains,
+//! so the hit's direction from the centre is within ρ = 2·acos(d_min/r) of the point where
+//! the ray enters the circumscribed sphere. Only faces whose cells come within ρ of that
+//! point (widened by how far a latitude chord bulges out of its band) are tested, however
+//! unbalanced the tessellation; the hit is then verified to lie inside the chosen face,
+//! which is exact (a point on a face's polygon is on the polyhedron).
 
 use super::{Hit, Patch, Ray, Sphere};
 use glam::DVec3;
@@ -39,13 +42,17 @@ pub struct PolySphere {
     pub vertices: Vec<DVec3>,
     /// Faces, band by band from the north pole, `segments` per band.
     pub faces: Vec<Face>,
+    /// Unit normals of the smooth sphere at the vertices.
+    normals: Vec<DVec3>,
+    /// ρ: how far (radians, seen from the centre) a hit can be from where its ray enters
+    /// the circumscribed sphere.
+    reach: f64,
+    /// How many bands a face's central projection can stick out of its own band.
+    bulge_bands: usize,
 }
 
-/// Below these counts every face is tested (the neighbourhood would cover most anyway).
-const BRUTE_SEGMENTS: usize = 12;
-const BRUTE_RINGS: usize = 6;
-/// How many bands / segments either side of the entry cell are candidates.
-const REACH: isize = 2;
+/// Up to this many faces every face is tested.
+const BRUTE_FACES: usize = 64;
 
 impl PolySphere {
     /// Tessellates `sphere`. Preconditions: segments ≥ 3, rings ≥ 2 (the scene validator
@@ -53,11 +60,25 @@ impl PolySphere {
     #[must_use]
     pub fn new(sphere: Sphere, segments: usize, rings: usize) -> PolySphere {
         let vertices = uv_vertices(&sphere, segments, rings);
-        let mut poly = PolySphere { sphere, segments, rings, vertices, faces: Vec::new() };
+        let normals = vertices.iter().map(|&v| (v - sphere.center).normalize()).collect();
+        let mut poly = PolySphere {
+            sphere,
+            segments,
+            rings,
+            vertices,
+            faces: Vec::new(),
+            normals,
+            reach: PI,
+            bulge_bands: rings,
+        };
         poly.faces = (0..rings)
             .flat_map(|band| (0..segments).map(move |seg| (band, seg)))
             .map(|(band, seg)| poly.make_face(band, seg))
             .collect();
+        let d_min =
+            poly.faces.iter().map(|f| f.offset - f.normal.dot(sphere.center)).fold(f64::INFINITY, f64::min);
+        poly.reach = 2.0 * (d_min / sphere.radius).clamp(-1.0, 1.0).acos() + 1e-9;
+        poly.bulge_bands = chord_bulge_bands(segments, rings);
         poly
     }
 
@@ -96,7 +117,7 @@ impl PolySphere {
     /// Unit normal of the smooth sphere at vertex `i` (what Gouraud and Phong interpolate).
     #[must_use]
     pub fn vertex_normal(&self, i: usize) -> DVec3 {
-        (self.vertices[i] - self.sphere.center).normalize()
+        self.normals[i]
     }
 
     /// The first hit with t > 0 on the polyhedron, with its face and barycentric coordinates.
@@ -106,9 +127,8 @@ impl PolySphere {
         if crossing.t[1] <= 0.0 {
             return None;
         }
-        let (band, seg) = self.cell_of(crossing.offset[0]);
         let mut best: Option<(f64, usize)> = None;
-        self.for_each_candidate(band, seg, |f| {
+        self.for_each_candidate(crossing.offset[0], |f| {
             let face = &self.faces[f];
             let denom = face.normal.dot(ray.dir);
             if denom < 0.0 {
@@ -128,35 +148,35 @@ impl PolySphere {
         Some(Hit { t, point, normal: face.normal, patch: Some(patch) })
     }
 
-    /// The (band, segment) cell containing the direction of `offset` from the centre.
-    fn cell_of(&self, offset: DVec3) -> (usize, usize) {
-        let r = offset.length().max(f64::MIN_POSITIVE);
-        let theta = (offset.y / r).clamp(-1.0, 1.0).acos();
-        let phi = offset.z.atan2(offset.x).rem_euclid(2.0 * PI);
-        let band = ((theta / PI * self.rings as f64) as usize).min(self.rings - 1);
-        let seg = ((phi / (2.0 * PI) * self.segments as f64) as usize).min(self.segments - 1);
-        (band, seg)
-    }
-
     /// Calls `visit` with every face that can be the entry face of a ray entering the
-    /// circumscribed sphere in cell (band, seg).
-    fn for_each_candidate(&self, band: usize, seg: usize, mut visit: impl FnMut(usize)) {
-        if self.segments <= BRUTE_SEGMENTS || self.rings <= BRUTE_RINGS {
+    /// circumscribed sphere in direction `offset` from the centre.
+    fn for_each_candidate(&self, offset: DVec3, mut visit: impl FnMut(usize)) {
+        if self.faces.len() <= BRUTE_FACES {
             (0..self.faces.len()).for_each(visit);
             return;
         }
-        let (rings, segments) = (self.rings as isize, self.segments as isize);
-        let lo = (band as isize - REACH).max(0);
-        let hi = (band as isize + REACH).min(rings - 1);
+        let r = offset.length().max(f64::MIN_POSITIVE);
+        let theta = (offset.y / r).clamp(-1.0, 1.0).acos();
+        let phi = offset.z.atan2(offset.x).rem_euclid(2.0 * PI);
+        let (band_angle, seg_angle) = (PI / self.rings as f64, 2.0 * PI / self.segments as f64);
+        let rho = self.reach;
+        let extra = self.bulge_bands as f64 + 1.0;
+        let lo = (((theta - rho) / band_angle).floor() - extra).max(0.0) as usize;
+        let hi = (((theta + rho) / band_angle).floor() + extra).min(self.rings as f64 - 1.0) as usize;
+        // The azimuths within ρ of the entry point: all of them if the cap holds a pole.
+        let all = rho >= theta.min(PI - theta) || {
+            let spread = (rho.sin() / theta.sin()).min(1.0).asin();
+            2.0 * (spread / seg_angle).ceil() + 3.0 >= self.segments as f64
+        };
+        let reach = if all { 0 } else { ((rho.sin() / theta.sin()).asin() / seg_angle).ceil() as isize + 1 };
+        let seg = ((phi / seg_angle) as isize).min(self.segments as isize - 1);
         for b in lo..=hi {
-            // Near a pole every meridian converges: take the whole band.
-            let near_pole = b <= REACH || b >= rings - 1 - REACH;
-            if near_pole {
-                (0..segments).for_each(|s| visit((b * segments + s) as usize));
+            let row = b * self.segments;
+            if all {
+                (row..row + self.segments).for_each(&mut visit);
             } else {
-                for ds in -REACH..=REACH {
-                    let s = (seg as isize + ds).rem_euclid(segments);
-                    visit((b * segments + s) as usize);
+                for ds in -reach..=reach {
+                    visit(row + (seg + ds).rem_euclid(self.segments as isize) as usize);
                 }
             }
         }
@@ -210,6 +230,22 @@ fn uv_vertices(sphere: &Sphere, segments: usize, rings: usize) -> Vec<DVec3> {
     }
     v.push(sphere.center - sphere.radius * DVec3::Y);
     v
+}
+
+/// How many bands the central projection of a latitude chord reaches beyond its ring: the
+/// great circle through two ring vertices a segment apart leaves colatitude θ for
+/// atan(tan θ·cos(Δφ/2)) at its middle.
+fn chord_bulge_bands(segments: usize, rings: usize) -> usize {
+    let half = PI / segments as f64;
+    let band = PI / rings as f64;
+    (1..rings)
+        .map(|i| {
+            let theta = band * i as f64;
+            let mid = (theta.sin() * half.cos()).atan2(theta.cos());
+            ((theta - mid).abs() / band).ceil() as usize
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 /// Newell's polygon normal, normalised.
@@ -269,28 +305,32 @@ mod tests {
 
     #[test]
     fn neighbourhood_search_matches_brute_force() {
-        for (segments, rings) in [(6, 4), (16, 8), (32, 16), (64, 32), (128, 64)] {
+        // Balanced and very unbalanced meshes, seen from the side and from above a pole.
+        let meshes =
+            [(6, 4), (16, 8), (32, 16), (64, 32), (128, 64), (256, 8), (1024, 7), (13, 128), (32, 128)];
+        for (segments, rings) in meshes {
             let p = unit(segments, rings);
-            let mut hits = 0;
-            for i in 0..4000 {
-                let k = f64::from(i);
-                let dir = DVec3::new((k * 0.37).sin() * 0.3, (k * 0.11).cos() * 0.3, -1.0).normalize();
-                let origin =
-                    p.sphere.center + DVec3::new((k * 0.713).sin() * 1.05, (k * 1.37).cos() * 1.05, 6.0);
-                let ray = Ray { origin, dir };
-                let got = p.intersect(&ray).map(|h| (h.t, h.patch.unwrap().face));
-                let want = brute(&p, &ray);
-                match (got, want) {
-                    (Some((t, f)), Some((tw, fw))) => {
-                        assert_close(t, tw, 1e-9);
-                        assert!(f == fw || (t - tw).abs() < 1e-12, "face {f} vs {fw}");
-                        hits += 1;
+            for view in [DVec3::Z, DVec3::Y, DVec3::new(0.3, 0.8, 0.5).normalize()] {
+                let (a, b) = view.any_orthonormal_pair();
+                let mut hits = 0;
+                for i in 0..3000 {
+                    let k = f64::from(i);
+                    let dir = (-view + 0.3 * (k * 0.37).sin() * a + 0.3 * (k * 0.11).cos() * b).normalize();
+                    let across = 1.05 * ((k * 0.713).sin() * a + (k * 1.37).cos() * b);
+                    let ray = Ray { origin: p.sphere.center + across + 6.0 * view, dir };
+                    let got = p.intersect(&ray).map(|h| (h.t, h.patch.unwrap().face));
+                    match (got, brute(&p, &ray)) {
+                        (Some((t, f)), Some((tw, fw))) => {
+                            assert_close(t, tw, 1e-9);
+                            assert!(f == fw || (t - tw).abs() < 1e-12, "face {f} vs {fw}");
+                            hits += 1;
+                        }
+                        (None, None) => {}
+                        other => panic!("{segments}×{rings} from {view:?}, ray {i}: {other:?}"),
                     }
-                    (None, None) => {}
-                    other => panic!("{segments}×{rings} ray {i}: {other:?}"),
                 }
+                assert!(hits > 300, "{segments}×{rings}: only {hits} hits");
             }
-            assert!(hits > 300, "{segments}×{rings}: only {hits} hits");
         }
     }
 
