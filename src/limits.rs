@@ -23,5 +23,11 @@ pub const MAX_POLYGONS: u64 = 1 << 20;
 pub const MAX_TERMS: usize = 256;
 /// Most pixels in a heightmap image, and in all of a scene's heightmaps together (16 Mi).
 pub const MAX_HEIGHTMAP_PIXELS: u64 = 1 << 24;
+/// Largest magnitude of any number in a scene file (coordinates, lengths, colours,
+/// intensities, exponents): with it, and with lengths and a0 at least [`MIN_POSITIVE`],
+/// every intermediate of the f32 shader stays finite (f_att·I·k ≤ 10²⁷ per light).
+pub const MAX_MAGNITUDE: f64 = 1e9;
+/// Smallest length (radius, view height, bump width, wavelength) and attenuation a0.
+pub const MIN_POSITIVE: f64 = 1e-9;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;

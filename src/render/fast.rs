@@ -62,10 +62,36 @@ impl Default for FastOptions {
     }
 }
 
-/// Whether the fast path can render `scene` (every object an analytic sphere).
+/// Whether the fast path can render `scene`: every object an analytic sphere, and every
+/// value within the range where f32 stays exact enough (what the scene validator's limits
+/// guarantee; scenes built in code outside it take the f64 path).
 #[must_use]
 pub fn supports(scene: &Scene) -> bool {
-    scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)))
+    let (lo, hi) = (1e-12, 1e12);
+    let small = |v: DVec3| v.is_finite() && v.abs().max_element() <= hi;
+    let lights_ok = scene.lights.iter().all(|l| {
+        small(l.intensity)
+            && match l.emitter {
+                Emitter::Directional { .. } => true,
+                Emitter::Point { position, attenuation } | Emitter::Spot { position, attenuation, .. } => {
+                    small(position - scene.camera.eye)
+                        && attenuation.a0 >= lo
+                        && attenuation.a1.abs() <= hi
+                        && attenuation.a2.abs() <= hi
+                }
+            }
+    });
+    let spheres_ok = scene.objects.iter().all(|o| match o.surface {
+        Surface::Sphere(s) => {
+            let m = &o.material;
+            (lo..=hi).contains(&s.radius)
+                && small(s.center - scene.camera.eye)
+                && [m.k_e, m.k_a, m.k_d, m.k_s].into_iter().all(small)
+                && m.alpha <= hi
+        }
+        _ => false,
+    });
+    spheres_ok && lights_ok && small(scene.background) && small(scene.ambient)
 }
 
 /// Renders a scene of analytic spheres into RGBA8 bytes (opaque, row-major).

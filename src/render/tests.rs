@@ -446,3 +446,24 @@ fn coverage_orders_overlapping_spheres_by_depth_at_the_pixel() {
     let worst = got.data().iter().zip(want.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
     assert!(worst <= 40, "{worst} levels from 16 × 16 supersampling");
 }
+
+#[test]
+fn scenes_beyond_f32_take_the_f64_path() {
+    let m = Material { k_d: Rgb::splat(0.6), ..Material::default() };
+    for r in [1e-25, 1e30] {
+        let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![head_on_light()], 32);
+        s.camera = Camera::look_at(
+            DVec3::new(0.0, 0.0, 10.0 * r),
+            DVec3::ZERO,
+            DVec3::Y,
+            Projection::Orthographic { view_height: 2.5 * r },
+        )
+        .unwrap();
+        assert!(!fast::supports(&s), "radius {r}");
+        let exact = encode(&render_linear(&s, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+        assert_eq!(render(&s).unwrap().data(), exact.data());
+    }
+    let mut bright = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![head_on_light()], 16);
+    bright.background = Rgb::splat(1e39);
+    assert!(!fast::supports(&bright));
+}

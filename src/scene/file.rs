@@ -676,6 +676,15 @@ impl Validator<'_> {
 
     fn attenuation(&self, key: Key, f: Option<[f64; 3]>) -> Result<Attenuation> {
         let [a0, a1, a2] = f.unwrap_or([1.0, 0.0, 0.0]);
+        for (i, c) in [a0, a1, a2].iter().enumerate() {
+            self.number(&format!("{key}[{i}]"), *c)?;
+        }
+        if a0 < limits::MIN_POSITIVE {
+            return Err(self.invalid(
+                key,
+                format!("a0 = {a0} must be > 0 (at least {:e}): f_att = 1/a0 at d = 0", limits::MIN_POSITIVE),
+            ));
+        }
         let a = Attenuation { a0, a1, a2 };
         if !a.is_positive_for_all_distances() {
             return Err(self.invalid(key, format!(
@@ -692,16 +701,27 @@ impl Validator<'_> {
         Ok(())
     }
 
+    /// A finite number within ±[`limits::MAX_MAGNITUDE`].
     fn number(&self, key: Key, v: f64) -> Result<f64> {
         if !v.is_finite() {
             return Err(self.invalid(key, format!("{v} is not a finite number")));
         }
+        if v.abs() > limits::MAX_MAGNITUDE {
+            return Err(self.invalid(
+                key,
+                format!(
+                    "{v} is beyond ±{:e}; scale the scene (the fast shader works in f32)",
+                    limits::MAX_MAGNITUDE
+                ),
+            ));
+        }
         Ok(v)
     }
 
+    /// A length: a number of at least [`limits::MIN_POSITIVE`].
     fn positive(&self, key: Key, v: f64) -> Result<f64> {
-        if self.number(key, v)? <= 0.0 {
-            return Err(self.invalid(key, format!("{v} must be > 0")));
+        if self.number(key, v)? < limits::MIN_POSITIVE {
+            return Err(self.invalid(key, format!("{v} must be > 0 (at least {:e})", limits::MIN_POSITIVE)));
         }
         Ok(v)
     }

@@ -287,3 +287,32 @@ fn all_tessellations_together_have_a_budget() {
     parse_ok(&one.repeat(2));
     assert_err(&one.repeat(5), &["polygons", "limit"]);
 }
+
+#[test]
+fn magnitudes_stay_where_the_f32_shader_is_exact() {
+    assert_err("background = 1e39", &["background[0]", "beyond"]);
+    assert_err(
+        "[[light]]\ntype = \"directional\"\ndirection = [0,0,-1]\nintensity = 1e10",
+        &["light[0].intensity[0]"],
+    );
+    assert_err("[[sphere]]\n[sphere.material]\nshininess = 1e300", &["sphere[0].material.shininess"]);
+    assert_err("[[sphere]]\nradius = 1e-25", &["sphere[0].radius", "at least"]);
+    assert_err("[[sphere]]\ncenter = [1e30, 0, 0]", &["sphere[0].center[0]"]);
+    assert_err(
+        "[[heightfield]]\nkind = \"bumps\"\nbumps = [{ height = 1, width = 1e-170 }]",
+        &["heightfield[0].bumps[0].width"],
+    );
+    assert_err(
+        "[[heightfield]]\nkind = \"waves\"\nwaves = [{ amplitude = 1, wavelength = 1e-310 }]",
+        &["heightfield[0].waves[0].wavelength"],
+    );
+    assert_err(
+        "[[light]]\ntype = \"point\"\nposition = [0,0,1]\nattenuation = [1e-10, 0, 0]",
+        &["light[0].attenuation", "a0"],
+    );
+    assert_err(
+        "[[light]]\ntype = \"point\"\nposition = [0,0,1]\nattenuation = [1, 1e12, 0]",
+        &["light[0].attenuation[1]"],
+    );
+    parse_ok("[[sphere]]\nradius = 1e-6\n[[sphere]]\nradius = 1e6\n[sphere.material]\nshininess = 1e6");
+}
