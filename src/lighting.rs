@@ -16,12 +16,16 @@
 //!   OpenGL's fixed-function lighting; the lecture only says "a negative dot product gives 0".
 //! - Blinn-Phong: where |L + V| = 0 (the light exactly opposite the viewer) H is undefined and
 //!   the specular term is 0, never NaN.
-//! - 0^0 = 1: shininess α = 0 makes the specular factor 1 wherever N·L > 0, and a spot of
-//!   focus 0 is uniform inside its cone.
+//! - 0^0 = 1: shininess α = 0 makes the specular factor 1 wherever N·L > 0 (except where
+//!   the Blinn-Phong rule above applies: there H is undefined and the term is 0 whatever α),
+//!   and a spot of focus 0 is uniform inside its cone.
 //! - A spot's cutoff is strict, cos θ > cos θ_outer, and its falloff is max(0, cos θ)^α, so
 //!   outer angles beyond 90° are well defined.
 //! - Directional lights have no attenuation. A point or spot light exactly at the shaded
 //!   point (d = 0) has no direction L and contributes nothing.
+//! - Lighting is one-sided: a surface seen from behind (a heightfield from below, a sphere
+//!   from inside) is shaded with its outward normal, as OpenGL does with two-sided lighting
+//!   off; there are no shadows, as in the lecture's model.
 #![allow(non_snake_case)] // N, L, V, R, H are the lecture's names.
 
 use glam::DVec3;
@@ -136,14 +140,17 @@ pub const ATTENUATION_MARGIN: f64 = 1e-3;
 /// cutoff is evaluated as 1 − cos θ < 1 − cos θ_outer with 1 − cos θ = ½|u − D|² and
 /// 1 − cos θ_outer = 2·sin²(θ_outer/2): the same test, but exact for cones of a few
 /// nanoradians, where cos θ_outer rounds to 1.
+///
+/// The fields are private so that the cached 1 − cos θ_outer cannot go stale: build a new
+/// cone to change one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpotCone {
     /// D: unit axis, the way the spot shines.
-    pub D: DVec3,
+    D: DVec3,
     /// α: focus exponent (≥ 0); not the material's shininess.
-    pub alpha: f64,
+    alpha: f64,
     /// θ_outer ∈ (0, π), radians.
-    pub theta_outer: f64,
+    theta_outer: f64,
     /// 1 − cos θ_outer, computed as 2·sin²(θ_outer/2).
     one_minus_cos_outer: f64,
 }
@@ -161,6 +168,24 @@ impl SpotCone {
             theta_outer,
             one_minus_cos_outer: 2.0 * half_sin * half_sin,
         })
+    }
+
+    /// D, the unit axis.
+    #[must_use]
+    pub fn axis(&self) -> DVec3 {
+        self.D
+    }
+
+    /// α, the focus exponent.
+    #[must_use]
+    pub fn focus(&self) -> f64 {
+        self.alpha
+    }
+
+    /// θ_outer in radians.
+    #[must_use]
+    pub fn outer_angle(&self) -> f64 {
+        self.theta_outer
     }
 
     /// 1 − cos θ_outer.

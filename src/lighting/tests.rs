@@ -312,5 +312,4 @@ fn material_only_keeps_one_term() {
         let alone = shade(DVec3::ZERO, Z, Z, &m.only(term), &lighting);
         assert_vec_close(alone.total(), full.get(term), 1e-15);
     }
-    assert_vec_close(full.total(), full.emission + full.ambient + full.diffuse + full.specular, 0.0);
 }

@@ -524,9 +524,9 @@ fn sphere_f(
                     };
                     let spot = match l.emitter {
                         Emitter::Spot { cone, .. } => Some(SpotF {
-                            D: f3(frame(cone.D)),
+                            D: f3(frame(cone.axis())),
                             one_minus_cos_outer: cone.one_minus_cos_outer() as f32,
-                            focus: cone.alpha as f32,
+                            focus: cone.focus() as f32,
                         }),
                         _ => None,
                     };

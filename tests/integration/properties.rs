@@ -229,8 +229,8 @@ proptest! {
         attenuation in attenuation(),
         pr in problem(1),
     ) {
-        let D = cone.D;
-        let margin = 1e-9 + 1e-6 * cone.theta_outer + if cone.theta_outer > 3.0 { 1e-7 } else { 0.0 };
+        let D = cone.axis();
+        let margin = 1e-9 + 1e-6 * cone.outer_angle() + if cone.outer_angle() > 3.0 { 1e-7 } else { 0.0 };
         // u at angle θ from D: rotate D about an axis perpendicular to it.
         let axis = D.any_orthonormal_vector();
         let axis = DQuat::from_axis_angle(D, spin) * axis;
@@ -239,20 +239,20 @@ proptest! {
         let distance = distance.max(1e3 * position.abs().max_element());
         let light = Light { intensity: Rgb::ONE, emitter: Emitter::Spot { position, attenuation, cone } };
 
-        let theta_min = cone.theta_outer + margin;
+        let theta_min = cone.outer_angle() + margin;
         if theta_min < PI {
             let u = at_angle(theta_min + outside * (PI - theta_min));
             let p = position + distance * u;
-            prop_assert!(light.incidence(p).is_none(), "θ − θ_outer = {}", u.angle_between(D) - cone.theta_outer);
+            prop_assert!(light.incidence(p).is_none(), "θ − θ_outer = {}", u.angle_between(D) - cone.outer_angle());
             let lights = [light];
             let lighting = Lighting { I_a: pr.I_a, lights: &lights, model: pr.model };
             let t = shade(p, pr.N, pr.V, &pr.material, &lighting);
             prop_assert_eq!(t.diffuse, Rgb::ZERO);
             prop_assert_eq!(t.specular, Rgb::ZERO);
         }
-        let theta_max = cone.theta_outer - margin;
+        let theta_max = cone.outer_angle() - margin;
         if theta_max > 0.0 {
-            let uniform = SpotCone::new(D, 0.0, cone.theta_outer).unwrap();
+            let uniform = SpotCone::new(D, 0.0, cone.outer_angle()).unwrap();
             let light = Light { emitter: Emitter::Spot { position, attenuation, cone: uniform }, ..light };
             let p = position + distance * at_angle(inside * theta_max);
             let inc = light.incidence(p);
@@ -438,7 +438,7 @@ fn rotated(scene: &Scene, q: DQuat, c: DVec3) -> Scene {
                 Emitter::Spot { position, attenuation, cone } => Emitter::Spot {
                     position: at(position),
                     attenuation,
-                    cone: SpotCone::new(q * cone.D, cone.alpha, cone.theta_outer).unwrap(),
+                    cone: SpotCone::new(q * cone.axis(), cone.focus(), cone.outer_angle()).unwrap(),
                 },
             };
             Light { emitter, ..*l }

@@ -76,8 +76,8 @@ fn a_full_scene() {
     assert_eq!(s.objects[0].shading, Shading::Gouraud);
     assert_close(s.objects[0].material.alpha, 64.0, 0.0);
     let Emitter::Spot { cone, attenuation, .. } = s.lights[0].emitter else { panic!("not a spot") };
-    assert_vec_close(cone.D, -DVec3::Z, 0.0);
-    assert_close(cone.alpha, 8.0, 0.0);
+    assert_vec_close(cone.axis(), -DVec3::Z, 0.0);
+    assert_close(cone.focus(), 8.0, 0.0);
     assert_close(attenuation.a2, 0.01, 0.0);
 }
 
