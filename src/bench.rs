@@ -162,10 +162,6 @@ fn mpix(scene: &Scene, seconds: f64) -> f64 {
 #[must_use]
 pub fn reference(scene: &Scene, n: u32) -> LinearImage {
     let (w, h) = (scene.image.width, scene.image.height);
-    let Projection::Orthographic { view_height } = scene.camera.projection else {
-        panic!("orthographic only")
-    };
-    let px = view_height / f64::from(h);
     let spheres: Vec<(Sphere, &Object)> = scene
         .objects
         .iter()
@@ -177,13 +173,7 @@ pub fn reference(scene: &Scene, n: u32) -> LinearImage {
     assert!(spheres.len() == 1, "one sphere: coverage compositing is exact only then");
     let (sphere, object) = spheres[0];
     let cam = scene.camera;
-    let rel = sphere.center - cam.eye;
-    // The disc in pixel units, y down.
-    let (cx, cy, r) = (
-        rel.dot(cam.right) / px + 0.5 * f64::from(w),
-        0.5 * f64::from(h) - rel.dot(cam.up) / px,
-        sphere.radius / px,
-    );
+    let (cx, cy, r) = disc_in_pixels(scene, &sphere).expect("orthographic only");
     let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
     let aspect = f64::from(w) / f64::from(h);
     let rows: Vec<Vec<Rgb>> = (0..h)
@@ -244,27 +234,27 @@ pub fn reference(scene: &Scene, n: u32) -> LinearImage {
     LinearImage { width: w, height: h, pixels: rows.into_iter().flatten().collect() }
 }
 
+/// A sphere's silhouette in pixel units (centre x, centre y with y down, radius) under an
+/// orthographic camera; `None` for a perspective one.
+fn disc_in_pixels(scene: &Scene, sphere: &Sphere) -> Option<(f64, f64, f64)> {
+    let Projection::Orthographic { view_height } = scene.camera.projection else { return None };
+    let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
+    let px = view_height / h;
+    let rel = sphere.center - scene.camera.eye;
+    Some((rel.dot(scene.camera.right) / px + 0.5 * w, 0.5 * h - rel.dot(scene.camera.up) / px, sphere.radius / px))
+}
+
 /// Pixels that a silhouette crosses (0 < coverage < 1) in the reference's terms.
 #[must_use]
 pub fn edge_mask(scene: &Scene) -> Vec<bool> {
     let (w, h) = (scene.image.width, scene.image.height);
-    let Projection::Orthographic { view_height } = scene.camera.projection else {
-        return vec![false; (w * h) as usize];
-    };
-    let px = view_height / f64::from(h);
     let mut mask = vec![false; (w * h) as usize];
     for o in &scene.objects {
         let Surface::Sphere(s) = o.surface else { continue };
-        let rel = s.center - scene.camera.eye;
-        let (cx, cy, r) = (
-            rel.dot(scene.camera.right) / px + 0.5 * f64::from(w),
-            0.5 * f64::from(h) - rel.dot(scene.camera.up) / px,
-            s.radius / px,
-        );
+        let Some((cx, cy, r)) = disc_in_pixels(scene, &s) else { continue };
         for j in 0..h {
             for i in 0..w {
-                let c =
-                    disc_rect_area(cx, cy, r, f64::from(i), f64::from(i + 1), f64::from(j), f64::from(j + 1));
+                let c = disc_rect_area(cx, cy, r, f64::from(i), f64::from(i + 1), f64::from(j), f64::from(j + 1));
                 if c > 0.0 && c < 1.0 {
                     mask[(j * w + i) as usize] = true;
                 }
@@ -383,7 +373,7 @@ fn model_rows(scene: &Scene, options: &BenchOptions) -> Result<Vec<Row>> {
     let phong = with(SpecularModel::Phong, alpha);
     let (tp, phong_img) = time(options.runs, || render(&phong).expect("bench scene"));
     let mut rows = vec![Row {
-        group: "Phong vs Blinn-Phong",
+        group: MODELS,
         variant: format!("Phong, α = {alpha}"),
         mpix_s: Some(mpix(&phong, tp)),
         error: Error8::default(),
@@ -393,7 +383,7 @@ fn model_rows(scene: &Scene, options: &BenchOptions) -> Result<Vec<Row>> {
         let blinn = with(SpecularModel::BlinnPhong, k * alpha);
         let (tb, img) = time(options.runs, || render(&blinn).expect("bench scene"));
         rows.push(Row {
-            group: "Phong vs Blinn-Phong",
+            group: MODELS,
             variant: format!("Blinn-Phong, α = {} (vs Phong α = {alpha})", k * alpha),
             mpix_s: Some(mpix(&blinn, tb)),
             error: error8(img.data(), phong_img.data(), None),
@@ -476,6 +466,10 @@ fn normal_rows(options: &BenchOptions) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
+/// The model group: its "errors" are the differences between the two models, so the plot
+/// leaves it out.
+pub const MODELS: &str = "Phong vs Blinn-Phong";
+
 /// The polygonal-sphere group (errors against the analytic sphere's reference).
 pub const POLYGONAL: &str = "polygonal sphere (2×2 samples)";
 
@@ -511,19 +505,21 @@ pub fn table(rows: &[Row]) -> String {
 /// (0 error at similar speed) share one point and one label.
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] never in practice (a fixed 960 × 660 canvas).
+/// [`crate::Error::TooLarge`] never in practice (a fixed 1100 × 720 canvas).
 pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
     use crate::figures::common::{SERIES, legend_strip};
     let (w, h) = (1100.0, 720.0);
     let mut c = Canvas::new(w, h, 1.0, Color::WHITE).expect("fixed size");
     c.text(Point::from_xy(w / 2.0, 22.0), title, &TextStyle::new(15.0), Anchor::CENTER);
-    let floor = 0.01;
+    // Zero errors are drawn at a floor below the smallest non-zero one (and said to be).
+    let smallest = rows.iter().map(|r| r.error.rms).filter(|&e| e > 0.0).fold(f64::INFINITY, f64::min);
+    let floor = if smallest.is_finite() { 10f64.powf((smallest / 3.0).log10().floor()) } else { 0.01 };
     // (group, x, y, label), merging coincident points of a group. Polygonal spheres are
     // drawn as one line per shading method, labelled at the coarsest and finest mesh.
     let mut points: Vec<(&str, f64, f64, String)> = Vec::new();
     let poly: Vec<&Row> = rows.iter().filter(|r| r.group == POLYGONAL).collect();
-    for r in rows.iter().filter(|r| r.group != "Phong vs Blinn-Phong") {
+    for r in rows.iter().filter(|r| r.group != MODELS) {
         let Some(y) = r.mpix_s else { continue };
         let x = r.error.rms.max(floor);
         let ends = poly.first().zip(poly.last()).map(|(a, b)| (mesh_of(&a.variant), mesh_of(&b.variant)));
@@ -547,7 +543,7 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     let (y0, y1) = span(&mut points.iter().map(|p| p.2));
     let plot = Plot::new(
         Rect::from_xywh(10.0, 40.0, w - 20.0, h - 110.0),
-        Axis::log(x0, x1, "RMS error against the reference (8-bit levels; 0 shown as 0.01)"),
+        Axis::log(x0, x1, &format!("RMS error against the reference (8-bit levels; 0 drawn at {floor})")),
         Axis::log(y0, y1, "speed (Mpix/s, whole image incl. 8-bit encoding)"),
     );
     plot.draw_frame(&mut c);

@@ -38,22 +38,12 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An image is larger than the pixel budget (or than anything that can be allocated).
-    #[error(
-        "{what}: {width}×{height} pixels at {samples}×{samples} samples is over the budget of {max_pixels} pixels and {max_samples}×{max_samples} samples"
-    )]
+    #[error("{what}: {reason}")]
     TooLarge {
         /// What was being made.
         what: String,
-        /// Requested width.
-        width: u64,
-        /// Requested height.
-        height: u64,
-        /// Requested samples per pixel side.
-        samples: u64,
-        /// The budget, see [`crate::limits::MAX_PIXELS`].
-        max_pixels: u64,
-        /// The budget, see [`crate::limits::MAX_SAMPLES`].
-        max_samples: u64,
+        /// Which limit of [`crate::limits`] it is over, with the numbers.
+        reason: String,
     },
     /// Encoding or decoding a PNG failed.
     #[error("{}: {message}", path.display())]

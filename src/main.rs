@@ -5,6 +5,7 @@ use phongfig::bench;
 use phongfig::figures::{self, Lang};
 use phongfig::lighting::{SpecularModel, Term};
 use phongfig::render::{Layer, render_layers};
+use phongfig::scene::Antialias;
 use phongfig::scene::file::check_budget;
 use phongfig::{Error, Scene, limits, output};
 use rayon::prelude::*;
@@ -49,11 +50,13 @@ struct BenchArgs {
     /// A small version that runs in seconds (256² images, 8 × 8 reference).
     #[arg(long)]
     quick: bool,
-    /// Where the speed-against-error plot goes.
-    #[arg(long, default_value = "figures/speed-vs-error.png")]
-    plot: PathBuf,
+    /// Where the speed-against-error plot goes [default: figures/speed-vs-error.png, or a
+    /// file in the temporary folder with --quick, so that a quick run never replaces the
+    /// committed plot].
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// Runs of `phongfig figures` to time (the median is reported; 0 skips it).
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 7)]
     figure_runs: usize,
 }
 
@@ -68,7 +71,7 @@ struct FiguresArgs {
     /// Language of the text: en, ru, or all (both).
     #[arg(long, value_enum, default_value = "en")]
     lang: LangArg,
-    /// Device pixels per logical unit: 2 for HiDPI screens or print.
+    /// Device pixels per logical unit, 0.25 to 8: 2 for HiDPI screens or print.
     #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
     scale: f32,
     /// Add the lecture's caption below each figure.
@@ -151,11 +154,18 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
     image.height = args.height.unwrap_or(image.height);
     image.samples = args.samples.unwrap_or(image.samples);
     check_budget(
-        &args.output.display().to_string(),
+        "--width/--height/--samples",
         image.width.into(),
         image.height.into(),
         image.samples.into(),
     )?;
+    if image.antialias == Antialias::Coverage && image.samples > 1 {
+        return Err(Error::Invalid {
+            file: args.scene.display().to_string(),
+            key: "--samples".into(),
+            message: "the scene uses antialias = \"coverage\", which takes one sample per pixel".into(),
+        });
+    }
     if let Some(m) = args.model {
         scene.model = match m {
             ModelArg::Phong => SpecularModel::Phong,
@@ -197,29 +207,35 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
         }
         return Ok(());
     }
-    let chosen: Vec<&figures::Figure> = if args.only.is_empty() {
-        figures::registry().iter().collect()
-    } else {
-        args.only.iter().map(|id| figures::find(id)).collect::<Result<_, _>>()?
-    };
+    let mut chosen: Vec<&figures::Figure> = Vec::new();
+    if args.only.is_empty() {
+        chosen.extend(figures::registry());
+    }
+    for id in &args.only {
+        let f = figures::find(id)?;
+        if !chosen.iter().any(|c| c.id == f.id) {
+            chosen.push(f);
+        }
+    }
     let langs: &[(Lang, &str)] = match args.lang {
         LangArg::En => &[(Lang::En, "")],
         LangArg::Ru => &[(Lang::Ru, "ru")],
         LangArg::All => &[(Lang::En, ""), (Lang::Ru, "ru")],
     };
-    let mut files = Vec::new();
+    let mut jobs = Vec::new();
     for &(lang, sub) in langs {
-        let options = figures::Options { lang, scale: args.scale, caption: args.caption };
         let dir = args.out.join(sub);
         std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
-        let images = figures::render_all(&chosen, &options)?;
-        for (f, image) in chosen.iter().zip(images) {
-            files.push((dir.join(format!("{}.png", f.id)), image));
-        }
+        jobs.extend(chosen.iter().map(|f| (*f, lang, dir.join(format!("{}.png", f.id)))));
     }
-    let encoded = files
+    // Each figure is encoded as soon as it is drawn: only PNG bytes are kept, whatever
+    // the scale. Nothing is written until every figure has been built.
+    let encoded = jobs
         .par_iter()
-        .map(|(path, image)| Ok((path.clone(), output::encode_png(image)?)))
+        .map(|(f, lang, path)| {
+            let options = figures::Options { lang: *lang, scale: args.scale, caption: args.caption };
+            Ok((path.clone(), output::encode_png(&f.render(&options)?)?))
+        })
         .collect::<Result<Vec<_>, Error>>()?;
     output::write_atomically(&encoded)?;
     for (path, _) in &encoded {
@@ -274,11 +290,18 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     }
     let title = format!("Speed against error — {machine}{}", if args.quick { " (quick)" } else { "" });
     let plot = bench::plot(&rows, &title)?;
-    if let Some(dir) = args.plot.parent().filter(|d| !d.as_os_str().is_empty()) {
+    let path = args.plot.clone().unwrap_or_else(|| {
+        if args.quick {
+            std::env::temp_dir().join("phongfig-speed-vs-error-quick.png")
+        } else {
+            PathBuf::from("figures/speed-vs-error.png")
+        }
+    });
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_owned(), source })?;
     }
-    output::save_png(&plot, &args.plot)?;
-    eprintln!("bench: plot written to {}", args.plot.display());
+    output::save_png(&plot, &path)?;
+    eprintln!("bench: plot written to {}", path.display());
     Ok(())
 }
 
@@ -297,6 +320,13 @@ fn time_figures(runs: usize) -> Result<(f64, f64), Error> {
             .map_err(|source| Error::Io { path: exe.clone(), source })?;
         walls.push(t.elapsed().as_secs_f64());
         let stderr = String::from_utf8_lossy(&out.stderr);
+        if !out.status.success() {
+            let _ = std::fs::remove_dir_all(&dir);
+            return Err(Error::Io {
+                path: exe.clone(),
+                source: std::io::Error::other(format!("phongfig figures failed: {stderr}")),
+            });
+        }
         let peak = stderr
             .split("peak memory ")
             .nth(1)

@@ -32,32 +32,74 @@ pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// Writes several files so that each either appears whole or not at all: every file is
-/// first written to a temporary sibling, and only when all are written are they renamed
-/// into place. On any error the temporaries are removed and no target is touched.
-/// The target folders must exist.
+/// Writes several files all or nothing: every file is first written to a temporary
+/// sibling; then each existing target is moved aside to a backup and its temporary renamed
+/// into place. If any step fails, the targets already replaced get their backups back and
+/// every temporary is removed, so the folder is as it was. Targets must be distinct,
+/// regular files or absent, in folders that exist.
 ///
 /// # Errors
 /// [`Error::Io`] naming the file that failed.
 pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
-    let result = (|| {
-        for (path, bytes) in files {
-            let temp = temp_path(path);
-            temps.push(temp.clone());
-            write_new(&temp, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
+    for (k, (path, _)) in files.iter().enumerate() {
+        let fail = |message: &str| Error::Io {
+            path: path.clone(),
+            source: std::io::Error::other(message.to_owned()),
+        };
+        if files[..k].iter().any(|(p, _)| p == path) {
+            return Err(fail("the same file is to be written twice"));
         }
-        for ((path, _), temp) in files.iter().zip(&temps) {
-            std::fs::rename(temp, path).map_err(|source| Error::Io { path: path.clone(), source })?;
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        for temp in &temps {
-            let _ = std::fs::remove_file(temp);
+        if std::fs::symlink_metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Err(fail("exists and is not a regular file"));
         }
     }
-    result
+    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
+    let written = files.iter().try_for_each(|(path, bytes)| {
+        let temp = temp_path(path, "tmp");
+        temps.push(temp.clone());
+        write_new(&temp, bytes).map_err(|source| Error::Io { path: path.clone(), source })
+    });
+    if let Err(e) = written {
+        remove_all(&temps);
+        return Err(e);
+    }
+    // (target, backup if it existed) for each target replaced so far.
+    let mut replaced: Vec<(&PathBuf, Option<PathBuf>)> = Vec::with_capacity(files.len());
+    for ((path, _), temp) in files.iter().zip(&temps) {
+        let step = (|| {
+            let backup = if path.exists() {
+                let b = temp_path(path, "bak");
+                std::fs::rename(path, &b)?;
+                Some(b)
+            } else {
+                None
+            };
+            replaced.push((path, backup));
+            std::fs::rename(temp, path)
+        })();
+        if let Err(source) = step {
+            for (target, backup) in replaced.iter().rev() {
+                let _ = match backup {
+                    Some(b) => std::fs::rename(b, target),
+                    None => std::fs::remove_file(target),
+                };
+            }
+            remove_all(&temps);
+            return Err(Error::Io { path: path.clone(), source });
+        }
+    }
+    for (_, backup) in &replaced {
+        if let Some(b) = backup {
+            let _ = std::fs::remove_file(b);
+        }
+    }
+    Ok(())
+}
+
+fn remove_all(paths: &[PathBuf]) {
+    for p in paths {
+        let _ = std::fs::remove_file(p);
+    }
 }
 
 /// Encodes `pixmap` and writes it atomically to `path`.
@@ -68,9 +110,9 @@ pub fn save_png(pixmap: &Pixmap, path: &Path) -> Result<()> {
     write_atomically(&[(path.to_owned(), encode_png(pixmap)?)])
 }
 
-fn temp_path(path: &Path) -> PathBuf {
+fn temp_path(path: &Path, kind: &str) -> PathBuf {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    path.with_file_name(format!(".{name}.{}.{kind}", std::process::id()))
 }
 
 fn write_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -93,6 +135,27 @@ mod tests {
         assert!(err.to_string().contains("no-such-folder"), "{err}");
         assert!(!good.exists(), "a partial set was written");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "temporaries left behind");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_target_that_cannot_be_replaced_leaves_every_file_as_it_was() {
+        let dir = std::env::temp_dir().join(format!("phongfig-roll-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("b.png")).unwrap(); // a folder where a file should go
+        std::fs::write(dir.join("a.png"), b"old a").unwrap();
+        let files = [(dir.join("a.png"), b"new a".to_vec()), (dir.join("b.png"), b"new b".to_vec())];
+        assert!(write_atomically(&files).is_err());
+        assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), b"old a");
+        let twice = [(dir.join("a.png"), vec![1]), (dir.join("a.png"), vec![2])];
+        assert!(write_atomically(&twice).unwrap_err().to_string().contains("twice"));
+        assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), b"old a");
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 2, "leftovers: {names:?}");
+        let ok = [(dir.join("a.png"), b"new a".to_vec()), (dir.join("c.png"), b"c".to_vec())];
+        write_atomically(&ok).unwrap();
+        assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), b"new a");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -623,10 +623,21 @@ impl Validator<'_> {
             ));
         }
         self.heightmap_pixels.set(total);
-        let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
+        // Decode under limits that match what was just checked, and trust only the decoded
+        // image's own size (the file may have changed since its header was read).
+        let mut reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
+        let mut decoder_limits = image::Limits::default();
+        decoder_limits.max_image_width = Some(w);
+        decoder_limits.max_image_height = Some(h);
+        decoder_limits.max_alloc = Some(limits::MAX_HEIGHTMAP_PIXELS * 8);
+        reader.limits(decoder_limits);
         let img = reader.decode().map_err(|e| bad(e.to_string()))?.into_luma16();
+        let (width, height) = (img.width() as usize, img.height() as usize);
+        if width < 2 || height < 2 {
+            return Err(bad(format!("decoded as {width}×{height}, not at least 2×2")));
+        }
         let samples = img.pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect();
-        Ok(HeightMap { width: w as usize, height: h as usize, samples, scale })
+        Ok(HeightMap { width, height, samples, scale })
     }
 
     fn light(&self, key: Key, f: LightFile) -> Result<Light> {
@@ -772,30 +783,28 @@ fn kind_str(k: KindName) -> &'static str {
 /// Refuses a render whose pixels or samples are over the budget in [`limits`].
 ///
 /// # Errors
-/// [`Error::TooLarge`] naming `what` and the sizes.
+/// [`Error::TooLarge`] naming `what` and the limit it is over.
 pub fn check_budget(what: &str, width: u64, height: u64, samples: u64) -> Result<()> {
     let pixels = width.saturating_mul(height);
     let work = pixels.saturating_mul(samples.saturating_mul(samples));
     let side = u64::from(limits::MAX_SIDE);
-    if width == 0
-        || height == 0
-        || width > side
-        || height > side
-        || pixels > limits::MAX_PIXELS
-        || samples == 0
-        || samples > u64::from(limits::MAX_SAMPLES)
-        || work > limits::MAX_SAMPLE_WORK
-    {
-        return Err(Error::TooLarge {
-            what: what.into(),
-            width,
-            height,
-            samples,
-            max_pixels: limits::MAX_PIXELS,
-            max_samples: u64::from(limits::MAX_SAMPLES),
-        });
-    }
-    Ok(())
+    let reason = if width == 0 || height == 0 {
+        format!("{width}×{height} pixels: a side is 0")
+    } else if width > side || height > side {
+        format!("{width}×{height} pixels: a side is over the limit of {side}")
+    } else if pixels > limits::MAX_PIXELS {
+        format!("{width}×{height} = {pixels} pixels is over the budget of {} pixels", limits::MAX_PIXELS)
+    } else if samples == 0 || samples > u64::from(limits::MAX_SAMPLES) {
+        format!("{samples}×{samples} samples per pixel: n must be in 1..={}", limits::MAX_SAMPLES)
+    } else if work > limits::MAX_SAMPLE_WORK {
+        format!(
+            "{width}×{height} pixels × {samples}×{samples} samples = {work} samples is over the budget of {} samples",
+            limits::MAX_SAMPLE_WORK
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::TooLarge { what: what.into(), reason })
 }
 
 #[cfg(test)]

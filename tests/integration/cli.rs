@@ -187,3 +187,19 @@ fn figures_only_writes_the_chosen_figures_in_both_languages() {
     let o = phongfig(&["figures", "--scale", "100", "--out", out]);
     assert!(!o.status.success());
 }
+
+#[test]
+fn a_failed_figures_run_keeps_the_previous_figures() {
+    let dir = Scratch::new("figs-keep");
+    std::fs::write(dir.path("fig01-phong-sphere.png"), b"previous").unwrap();
+    std::fs::create_dir(dir.path("fig02-vectors.png")).unwrap(); // cannot become a file
+    let out = dir.0.to_str().unwrap();
+    let o = phongfig(&["figures", "--only", "fig01-phong-sphere,fig02-vectors", "--out", out]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("fig02-vectors.png"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(dir.path("fig01-phong-sphere.png")).unwrap(), b"previous");
+    assert_eq!(dir.files(), ["fig01-phong-sphere.png", "fig02-vectors.png"], "leftovers");
+    // Asking for one figure twice writes it once.
+    let o = phongfig(&["figures", "--only", "fig04-angular-falloff,fig04-angular-falloff", "--out", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

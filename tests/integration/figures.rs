@@ -5,7 +5,7 @@
 //! fails when more than 0.05 % of its pixels differ (or its size changed). On one machine
 //! the output is byte-identical, so the tolerance only absorbs libm differences between
 //! machines. On failure the new image and an expected | ×8 difference | actual strip are
-//! written under target/snapshots/ and named in the message.
+//! written under the target folder's tmp/snapshots/ and named in the message.
 //!
 //! To bless new references: `PHONGFIG_BLESS=1 cargo test --release --test integration
 //! figures`, or regenerate them with `cargo run --release -- figures --lang all` (the same
@@ -67,7 +67,9 @@ fn diff_strip(expected: &image::RgbaImage, actual: &image::RgbaImage) -> image::
 
 fn check(lang: Lang, sub: &str) {
     let bless = std::env::var_os("PHONGFIG_BLESS").is_some();
-    let out_dir = root().join("target").join("snapshots").join(if sub.is_empty() { "en" } else { sub });
+    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("snapshots")
+        .join(if sub.is_empty() { "en" } else { sub });
     let mut failures = Vec::new();
     for figure in registry() {
         let options = Options { lang, ..Options::default() };

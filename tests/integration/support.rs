@@ -17,12 +17,12 @@ pub fn phongfig(args: &[&str]) -> Output {
         .expect("run phongfig")
 }
 
-/// A fresh scratch folder under target/, removed when dropped.
+/// A fresh scratch folder in the target folder's tmp/, removed when dropped.
 pub struct Scratch(pub PathBuf);
 
 impl Scratch {
     pub fn new(name: &str) -> Scratch {
-        let dir = root().join("target").join("test-scratch").join(format!("{name}-{}", std::process::id()));
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         Scratch(dir)
