@@ -241,7 +241,11 @@ fn disc_in_pixels(scene: &Scene, sphere: &Sphere) -> Option<(f64, f64, f64)> {
     let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
     let px = view_height / h;
     let rel = sphere.center - scene.camera.eye;
-    Some((rel.dot(scene.camera.right) / px + 0.5 * w, 0.5 * h - rel.dot(scene.camera.up) / px, sphere.radius / px))
+    Some((
+        rel.dot(scene.camera.right) / px + 0.5 * w,
+        0.5 * h - rel.dot(scene.camera.up) / px,
+        sphere.radius / px,
+    ))
 }
 
 /// Pixels that a silhouette crosses (0 < coverage < 1) in the reference's terms.
@@ -254,7 +258,8 @@ pub fn edge_mask(scene: &Scene) -> Vec<bool> {
         let Some((cx, cy, r)) = disc_in_pixels(scene, &s) else { continue };
         for j in 0..h {
             for i in 0..w {
-                let c = disc_rect_area(cx, cy, r, f64::from(i), f64::from(i + 1), f64::from(j), f64::from(j + 1));
+                let c =
+                    disc_rect_area(cx, cy, r, f64::from(i), f64::from(i + 1), f64::from(j), f64::from(j + 1));
                 if c > 0.0 && c < 1.0 {
                     mask[(j * w + i) as usize] = true;
                 }
