@@ -25,7 +25,7 @@ pub fn srgb_eotf(v: f64) -> f64 {
     if v <= 0.040_45 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
-/// Clamps a linear value to [0, 1]; NaN (which the model never produces) becomes 0.
+/// Clamps a linear value to [0, 1]; NaN (which validated scenes cannot produce) becomes 0.
 #[must_use]
 pub fn clamp_unit(x: f64) -> f64 {
     if x > 0.0 { x.min(1.0) } else { 0.0 }
@@ -56,17 +56,6 @@ pub fn decode_channel(level: u8, encoding: Encoding) -> f64 {
         Encoding::Srgb => srgb_eotf(v),
         Encoding::Linear => v,
     }
-}
-
-/// An sRGB-encoded colour given as 8-bit levels, in linear RGB (for scene colours picked
-/// from a palette).
-#[must_use]
-pub fn linear_from_srgb8(r: u8, g: u8, b: u8) -> Rgb {
-    Rgb::new(
-        decode_channel(r, Encoding::Srgb),
-        decode_channel(g, Encoding::Srgb),
-        decode_channel(b, Encoding::Srgb),
-    )
 }
 
 #[cfg(test)]

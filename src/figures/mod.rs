@@ -24,7 +24,6 @@ mod fig14_phong_vs_blinn;
 
 use crate::draw::{Canvas, Pixmap};
 use crate::error::{Error, Result};
-use rayon::prelude::*;
 
 /// Language of a figure's text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -134,12 +133,4 @@ pub fn registry() -> &'static [Figure] {
 /// [`Error::UnknownFigure`] for an id the registry does not have.
 pub fn find(id: &str) -> Result<&'static Figure> {
     REGISTRY.iter().find(|f| f.id == id).ok_or_else(|| Error::UnknownFigure(id.to_owned()))
-}
-
-/// Renders figures in parallel, in the order given.
-///
-/// # Errors
-/// The first figure's error, if any fails.
-pub fn render_all(figures: &[&Figure], options: &Options) -> Result<Vec<Pixmap>> {
-    figures.par_iter().map(|f| f.render(options)).collect()
 }
