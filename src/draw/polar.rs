@@ -205,13 +205,19 @@ impl PolarPlot {
         if let Some(path) = pb.finish() {
             canvas.stroke_path(&path, &s.axis);
         }
-        // Radius labels beside the first edge, on the side away from the sector.
+        // Radius labels beside the first edge, on the side away from the sector; the
+        // outermost is pulled in along the edge so that it ends inside the ring, clear of
+        // the degree label beyond the ring's end.
         let out = dir(a0 - std::f32::consts::FRAC_PI_2);
         let along = dir(a0);
         for &r in rings.major.iter().filter(|&&r| r > 0.0) {
             let text = format_tick(r, rings.step);
             let m = measure(&text, &s.tick_text);
-            let d = (r / self.r_max) as f32 * self.radius;
+            let mut d = (r / self.r_max) as f32 * self.radius;
+            if r >= self.r_max * (1.0 - 1e-9) {
+                let half_extent = 0.5 * (along.x.abs() * m.width + along.y.abs() * (m.ascent + m.descent));
+                d -= half_extent + 3.0;
+            }
             let on_edge = Point::from_xy(c.x + along.x * d, c.y + along.y * d);
             canvas.text(place_outside(on_edge, out, s.pad, &m), &text, &s.tick_text, Anchor::CENTER);
         }

@@ -33,8 +33,8 @@ pub const FIGURE: Figure = Figure {
 };
 
 const NOT_COMPUTED: Tr = tr(
-    "the photograph of a real sphere (right) is not reproduced: it cannot be computed",
-    "фотография реальной сферы (справа) не воспроизводится: её нельзя вычислить",
+    "not reproduced, as a photograph cannot be computed",
+    "не воспроизводится, так как фотографию нельзя вычислить",
 );
 
 const NOTE: Tr = tr(

@@ -65,3 +65,43 @@ fn build(options: &Options) -> Result<Canvas> {
     legend_strip(&mut c, layout.caption.expect("the grid has a legend strip"), &entries);
     Ok(c)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::draw::Rect;
+    use crate::figures::Lang;
+
+    #[test]
+    fn the_outer_radius_label_keeps_clear_of_the_90_degree_label() {
+        let mut c = Canvas::new(500.0, 400.0, 1.0, super::super::common::PAPER).unwrap();
+        let polar = PolarPlot::fit(Rect::from_xywh(20.0, 20.0, 440.0, 360.0), 1.0, (0.0, PI))
+            .labels_from(FRAC_PI_2, true);
+        polar.draw_frame(&mut c);
+        let boxes = c.text_boxes();
+        let radius_labels: Vec<Rect> =
+            boxes.iter().filter(|b| !b.text.ends_with('°')).map(|b| b.bounds).collect();
+        let right_90 = boxes
+            .iter()
+            .filter(|b| b.text == "90°")
+            .max_by(|a, b| a.bounds.left.total_cmp(&b.bounds.left))
+            .expect("a 90° label");
+        let one = radius_labels.last().unwrap();
+        let end = polar.center().x + polar.radius();
+        assert!(one.right <= end + 1e-3, "{one:?} passes the ring's end {end}");
+        assert!(right_90.bounds.left - one.right >= 6.0, "{one:?} crowds {:?}", right_90.bounds);
+        // Seven degree labels and the radius labels, nothing else.
+        assert_eq!(boxes.len(), 7 + radius_labels.len());
+        assert!(c.overlapping_text().is_empty());
+    }
+
+    #[test]
+    fn falloff_is_cos_to_the_alpha_and_zero_beyond_90_degrees() {
+        assert!((falloff(60f64.to_radians(), 2.0) - 0.25).abs() < 1e-12);
+        assert_eq!(falloff(100f64.to_radians(), 0.5), 0.0);
+        for lang in [Lang::En, Lang::Ru] {
+            let c = build(&Options { lang, ..Options::default() }).unwrap();
+            assert!(c.overlapping_text().is_empty() && c.out_of_bounds().is_empty());
+        }
+    }
+}

@@ -7,12 +7,14 @@
 //! (plus the dim ambient term).
 
 use super::common::{
-    COLOR_L, COLOR_N, GREY, INK, SERIES, draw_render, label_style, legend_strip, note_style, two_panels,
+    COLOR_L, COLOR_N, GREY, INK, SERIES, draw_render, label_style, legend_height, legend_strip, note_style,
+    two_panels,
 };
 use super::common::{Projector, tag};
+use super::diagram::label_beyond;
 use super::{Figure, Options, Tr, tr};
 use crate::camera::{Camera, Projection};
-use crate::draw::{Anchor, AngleStyle, ArrowStyle, Axis, Canvas, Plot, Point, Rect, Stroke};
+use crate::draw::{Anchor, ArrowStyle, Axis, Canvas, Plot, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Attenuation, Emitter, Light, Material, Rgb, SpecularModel};
 use crate::scene::{Object, Scene, Shading};
@@ -48,8 +50,13 @@ const HALF_LINE: f64 = 5.0;
 const RENDER: (f32, f32) = (520.0, 340.0);
 const PLOT: (f32, f32) = (360.0, 340.0);
 const SAMPLES: u32 = 2;
-/// Where the drawn rays land: on a circle of this radius about the lamp's foot.
+/// Where the drawn rays land: on a circle of this radius about the lamp's foot, at these
+/// angles from +x (the first on the profile line; the others on its near side, towards the
+/// camera, where the rays read as reaching down to the floor).
 const RAY_RADIUS: f64 = 3.0;
+const RAY_DEGREES: [f64; 6] = [0.0, 180.0, -30.0, -150.0, -60.0, -120.0];
+/// World radius of the arc marking φ.
+const ARC_RADIUS: f64 = 0.6;
 /// World length of the drawn normal.
 const NORMAL_LENGTH: f64 = 1.1;
 /// Drawn size of the lamp icon.
@@ -104,10 +111,26 @@ fn profile(x: f64) -> (f64, f64) {
 
 /// The floor points the drawn rays go to, the first on the profile line (+x).
 fn ray_targets() -> Vec<DVec3> {
-    (0..6)
-        .map(|i| {
-            let a = f64::from(i) * std::f64::consts::FRAC_PI_3;
+    RAY_DEGREES
+        .iter()
+        .map(|deg| {
+            let a = deg.to_radians();
             foot() + RAY_RADIUS * DVec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect()
+}
+
+/// The arc marking φ at the floor point `p`, in the world: `n + 1` points at
+/// [`ARC_RADIUS`] from `p` in the plane of N and L, from N round to L.
+fn phi_arc(p: DVec3, n: usize) -> Vec<DVec3> {
+    let l = (LIGHT - p).normalize();
+    // The unit vector in that plane perpendicular to N = +z, on L's side.
+    let across = (l - l.z * DVec3::Z).normalize();
+    let phi = l.z.acos();
+    (0..=n)
+        .map(|i| {
+            let a = phi * i as f64 / n as f64;
+            p + ARC_RADIUS * (a.cos() * DVec3::Z + a.sin() * across)
         })
         .collect()
 }
@@ -132,7 +155,7 @@ fn overlay(c: &mut Canvas, proj: &Projector) {
     let helper = Stroke::new(1.2, GREY).dashed(4.0, 3.0);
     c.line(lamp, base, &helper);
     c.circle(base, 2.5, Some(INK), None);
-    let h_at = proj.at(LIGHT * DVec3::new(1.0, 1.0, 0.5));
+    let h_at = proj.at(LIGHT * DVec3::new(1.0, 1.0, 0.41));
     tag(c, Point::from_xy(h_at.x - 6.0, h_at.y + 8.0), "$h$", INK, Anchor::MIDDLE_RIGHT);
     let style = ArrowStyle::new(1.8, COLOR_L);
     for target in ray_targets() {
@@ -146,9 +169,13 @@ fn overlay(c: &mut Canvas, proj: &Projector) {
     let (at, n_tip) = (proj.at(p), proj.at(p + DVec3::Z * NORMAL_LENGTH));
     c.arrow(at, n_tip, &ArrowStyle::new(2.0, COLOR_N));
     tag(c, Point::from_xy(n_tip.x + 6.0, n_tip.y + 2.0), "$N$", COLOR_N, Anchor::MIDDLE_LEFT);
-    let angle = |q: Point| (at.y - q.y).atan2(q.x - at.x);
-    let style = AngleStyle { stroke: Stroke::new(1.2, INK), text: label_style(), gap: 2.0 };
-    c.angle_mark(at, 22.0, angle(n_tip), angle(lamp), "$φ$", &style);
+    // The arc is drawn in the world, so it spans the true angle φ, seen in perspective.
+    let arc = phi_arc(p, 32);
+    let drawn: Vec<Point> = arc.iter().map(|&q| proj.at(q)).collect();
+    c.polyline(&drawn, &Stroke::new(1.2, INK));
+    let mid = drawn[drawn.len() / 2];
+    let out = DVec3::new(f64::from(mid.x - at.x), f64::from(at.y - mid.y), 0.0);
+    label_beyond(c, mid, out, "$φ$", &label_style());
     c.lamp(lamp, LAMP_SIZE);
 }
 
@@ -177,10 +204,9 @@ fn plot(c: &mut Canvas, area: Rect, legend: Rect, options: &Options) {
         ("$N·L = h/d$".to_owned(), strokes[1]),
         (PRODUCT.get(lang).to_owned(), strokes[2]),
     ];
-    // Two rows: the factors, then their product.
-    let row = |i: f32| Rect::from_xywh(legend.left, legend.top + 22.0 * i, legend.width(), 24.0);
-    legend_strip(c, row(0.0), &entries[..2]);
-    legend_strip(c, row(1.0), &entries[2..]);
+    // Two rows in the plot's width: the factors, then their product.
+    let h = legend_height(&entries, legend.width());
+    legend_strip(c, Rect::from_xywh(legend.left, legend.top + 1.0, legend.width(), h), &entries);
 }
 
 #[cfg(test)]
@@ -251,6 +277,62 @@ mod tests {
                 let (bx, by) = (tip.x - lamp.x, tip.y - lamp.y);
                 assert!((ax * by - ay * bx).abs() < 1e-2 * (bx * bx + by * by).sqrt(), "not radial");
             }
+        }
+    }
+
+    /// Casts the canvas point `q` of the render in `left` back onto the vertical plane
+    /// y = `plane_y`.
+    fn unproject(q: Point, left: Rect, options: &Options, plane_y: f64) -> DVec3 {
+        let (w, h) = super::super::common::device_size(left, options);
+        let u = f64::from((q.x - left.left) / left.width()) - 0.5;
+        let v = 0.5 - f64::from((q.y - left.top) / left.height());
+        let ray = scene().camera.ray(u, v, f64::from(w) / f64::from(h));
+        ray.at((plane_y - ray.origin.y) / ray.dir.y)
+    }
+
+    #[test]
+    fn the_drawn_phi_is_the_true_angle_between_n_and_l() {
+        let options = Options::default();
+        let left = Rect::from_xywh(12.0, 42.0, RENDER.0, RENDER.1);
+        let proj = Projector::new(&scene(), left, &options);
+        let p = ray_targets()[0];
+        let (h, d) = (LIGHT.z, (LIGHT - p).length());
+        let arc = phi_arc(p, 32);
+        // The arc lies in the vertical plane through p and the lamp: recover the drawn
+        // points from the canvas there and measure the angle they span at p.
+        let ends = [arc[0], arc[arc.len() - 1]].map(|q| unproject(proj.at(q), left, &options, p.y) - p);
+        let drawn = ends[0].angle_between(ends[1]).to_degrees();
+        let want = (h / d).acos().to_degrees();
+        assert!((drawn - want).abs() < 1.0, "drawn φ = {drawn}°, acos(h/d) = {want}°");
+        assert!(ends[0].normalize().z > 0.9999, "the arc starts along N");
+        assert!(ends[1].normalize().dot((LIGHT - p).normalize()) > 0.9999, "the arc ends along L");
+        // The figure draws exactly that arc.
+        let c = build(&options).unwrap();
+        let pts: Vec<Point> = arc.iter().map(|&q| proj.at(q)).collect();
+        let bbox = Rect::from_points(pts).unwrap();
+        let found = c.drawn().iter().any(|x| {
+            let b = x.bounds();
+            matches!(x, crate::draw::Drawn::Shape { .. })
+                && (b.left - bbox.left).abs() < 1.0
+                && (b.right - bbox.right).abs() < 1.0
+                && (b.top - bbox.top).abs() < 1.0
+                && (b.bottom - bbox.bottom).abs() < 1.0
+        });
+        assert!(found, "no polyline over the arc's points {bbox:?}");
+    }
+
+    #[test]
+    fn every_ray_goes_down_the_screen_to_the_floor() {
+        // The targets are on the near side of the lamp: each ray's tip is below the lamp on
+        // screen by a good part of its length, not drawn near the horizon's height.
+        let options = Options::default();
+        let left = Rect::from_xywh(12.0, 42.0, RENDER.0, RENDER.1);
+        let proj = Projector::new(&scene(), left, &options);
+        let lamp = proj.at(LIGHT);
+        for t in ray_targets() {
+            assert!(t.y <= foot().y + 1e-12, "{t} is behind the lamp");
+            let tip = proj.at(t);
+            assert!(tip.y - lamp.y > 30.0, "the ray to {t} ends at {tip:?}, barely below the lamp");
         }
     }
 

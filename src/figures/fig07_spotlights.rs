@@ -248,6 +248,19 @@ impl SideView {
     }
 }
 
+/// The side view's lobe fill: the spot's colour, light.
+fn tint(color: Color) -> Color {
+    let mut t = color;
+    t.set_alpha(0.24);
+    t
+}
+
+/// The lobe's label colour: the spot's colour darkened, to read on white.
+fn shade(color: Color) -> Color {
+    let k = 0.72;
+    Color::from_rgba(color.red() * k, color.green() * k, color.blue() * k, 1.0).unwrap_or(INK)
+}
+
 fn side_view(c: &mut Canvas, area: Rect, spot: &Spot, options: &Options) {
     let v = SideView::in_rect(area);
     let outer = spot.outer_deg.to_radians();
@@ -272,13 +285,12 @@ fn side_view(c: &mut Canvas, area: Rect, spot: &Spot, options: &Options) {
         let theta = -outer + 2.0 * outer * f64::from(i) / f64::from(steps);
         lobe.push(v.at(theta, radius * theta.cos().powf(spot.alpha) as f32));
     }
-    let tint = Color::from_rgba8(60, 190, 60, 60);
-    c.polygon(&lobe, Some(tint), Some(&Stroke::new(1.8, spot.color)));
+    c.polygon(&lobe, Some(tint(spot.color)), Some(&Stroke::new(1.8, spot.color)));
     let lobe_tip = v.at(0.0, radius);
     c.text(
         Point::from_xy(lobe_tip.x + 8.0, lobe_tip.y - 30.0),
         LOBE.get(options.lang),
-        &label_style().with_color(rgb(40, 140, 40)),
+        &label_style().with_color(shade(spot.color)),
         Anchor::MIDDLE_LEFT,
     );
     // The cone's edges.
@@ -389,6 +401,19 @@ mod tests {
         let drawn = ((p.x - v.apex.x) / (p.y - v.apex.y)).atan();
         assert!((f64::from(drawn) - spot.outer_deg.to_radians()).abs() < 1e-5);
         assert!((p.y - v.apex.y - v.height).abs() < 1e-3, "the edge ends on the floor");
+    }
+
+    #[test]
+    fn the_side_view_colours_come_from_the_spot() {
+        for spot in &SPOTS {
+            let (t, d) = (tint(spot.color), shade(spot.color));
+            let c = spot.color;
+            assert!((t.red() - c.red()).abs() < 1e-6 && (t.green() - c.green()).abs() < 1e-6);
+            assert!(t.alpha() < 0.5 && d.alpha() == 1.0);
+            // Darker, the same hue: the channels keep their ratios.
+            assert!(d.red() <= c.red() && d.green() <= c.green() && d.blue() <= c.blue());
+            assert!((d.green() * c.red() - d.red() * c.green()).abs() < 1e-6);
+        }
     }
 
     #[test]

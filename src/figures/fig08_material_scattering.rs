@@ -1,13 +1,17 @@
 //! Figure 8: how a material scatters light arriving along L, as a polar diagram over the
-//! surface point: the distance from P in direction V is the share of light sent towards V.
-//! The diffuse (Lambert) lobe N·V is a circle touching P; the specular (Phong) lobes
-//! (R·V)^α gather around the mirror direction R and narrow as the shininess α grows.
-//! The specular lobes are the shader's own [`specular_factor`].
+//! surface point: the distance from P in direction V is the light sent towards V. The
+//! diffuse (Lambert) lobe follows Lambert's cosine law: the radiant intensity is ∝ cos of
+//! the angle from N, a circle touching P, so that the surface looks equally bright from
+//! every direction (the model's diffuse term k_d·max(0, N·L) does not depend on V). The
+//! specular (Phong) lobes (R·V)^α gather around the mirror direction R and narrow as the
+//! shininess α grows; they are the shader's own [`specular_factor`].
 
-use super::common::{COLOR_L, COLOR_N, COLOR_R, SERIES, canvas, label_style, note_style, rgb};
+use super::common::{
+    COLOR_L, COLOR_N, COLOR_R, SERIES, canvas, legend_height, legend_strip, note_style, panel_title, rgb,
+};
 use super::diagram::{Diagram, Surface, label_beyond, unit, vector_style, vectors};
 use super::{Figure, Options, Tr, tr};
-use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, PolarPlot, Stroke, measure};
+use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, PolarPlot, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{SpecularModel, specular_factor};
 use glam::DVec3;
@@ -32,21 +36,30 @@ const DIFFUSE_FILL: Color = rgb(238, 238, 238);
 
 /// Logical width; the height grows with the legend's rows.
 const WIDTH: f32 = 720.0;
+/// The title's strip at the top.
+const TITLE: Rect = Rect { left: 12.0, top: 8.0, right: WIDTH - 12.0, bottom: 38.0 };
 /// Where the legend starts.
-const LEGEND_TOP: f32 = 382.0;
+const LEGEND_TOP: f32 = 394.0;
 /// P on the canvas, and the radius of r = 1.
-const ORIGIN: Point = Point { x: WIDTH / 2.0, y: 326.0 };
+const ORIGIN: Point = Point { x: WIDTH / 2.0, y: 338.0 };
 const RADIUS: f32 = 230.0;
+/// Length of the drawn N and R, in units of r.
+const ARROW: f64 = 1.12;
 
-const NOTE: Tr = tr(
-    "Distance from $P$ in direction $V$: the light sent towards $V$",
-    "Расстояние от $P$ в направлении $V$ — доля света, отражённого к $V$",
+const TITLE_TEXT: Tr = tr(
+    "Light sent towards $V$: the distance from $P$ in direction $V$",
+    "Свет, отражённый к $V$: расстояние от $P$ в направлении $V$",
 );
 const INCIDENT: Tr = tr("incident light", "падающий свет");
-const DIFFUSE_LABEL: Tr = tr("diffuse (Lambert) $N·V$", "диффузное (Ламберт) $N·V$");
+const DIFFUSE_LABEL: Tr = tr(
+    "diffuse (Lambert): $∝ cos$ of the angle from $N$, the same brightness from every direction",
+    "диффузное (Ламберт): $∝ cos$ угла от $N$, одинаковая яркость со всех направлений",
+);
 const SPECULAR_LABEL: Tr = tr("specular (Phong) $(R·V)^α$:", "зеркальное (Фонг) $(R·V)^α$:");
 
-/// The diffuse lobe's radius towards V (Lambert's cosine law).
+/// The diffuse lobe's radius in direction `v`: Lambert's cosine law, radiant intensity
+/// ∝ cos of the angle between `v` and N (independent of L's direction but for its
+/// amount, and seen as the same brightness from every `v`).
 fn diffuse(n: DVec3, v: DVec3) -> f64 {
     n.dot(v).max(0.0)
 }
@@ -56,17 +69,25 @@ fn specular(n: DVec3, l: DVec3, v: DVec3, alpha: f64) -> f64 {
     specular_factor(SpecularModel::Phong, n, l, v, alpha)
 }
 
-fn build(options: &Options) -> Result<Canvas> {
+/// The legend: the diffuse lobe, then the specular heading and its exponents.
+fn legend_entries(options: &Options) -> Vec<(String, Option<Stroke>)> {
     let lang = options.lang;
-    let diffuse_stroke = Stroke::new(2.0, DIFFUSE);
-    let strokes = LOBE_COLORS.map(|col| Stroke::new(2.0, col));
-    let mut specular_group = vec![(SPECULAR_LABEL.get(lang).to_string(), None)];
-    specular_group.extend(ALPHAS.iter().zip(strokes).map(|(a, st)| (format!("$α = {a}$"), Some(st))));
-    let groups = vec![vec![(DIFFUSE_LABEL.get(lang).to_string(), Some(diffuse_stroke))], specular_group];
-    let rows = legend_rows(groups, WIDTH - 32.0);
-    let legend_top = LEGEND_TOP;
-    let h = legend_top + ROW * rows.len() as f32 + 8.0;
-    let mut c = canvas(WIDTH, h, options)?;
+    let mut entries = vec![
+        (DIFFUSE_LABEL.get(lang).to_owned(), Some(Stroke::new(2.0, DIFFUSE))),
+        (SPECULAR_LABEL.get(lang).to_owned(), None),
+    ];
+    entries.extend(
+        ALPHAS.iter().zip(LOBE_COLORS).map(|(a, col)| (format!("$α = {a}$"), Some(Stroke::new(2.0, col)))),
+    );
+    entries
+}
+
+fn build(options: &Options) -> Result<Canvas> {
+    let entries = legend_entries(options);
+    let legend_w = WIDTH - 32.0;
+    let legend_h = legend_height(&entries, legend_w);
+    let mut c = canvas(WIDTH, LEGEND_TOP + legend_h + 8.0, options)?;
+    panel_title(&mut c, TITLE, TITLE_TEXT, options);
     let d = Diagram { origin: ORIGIN, unit: RADIUS };
     let s = vectors();
     let polar = PolarPlot::new(ORIGIN, RADIUS, 1.0, (0.0, PI));
@@ -80,20 +101,19 @@ fn build(options: &Options) -> Result<Canvas> {
     }
     d.surface(&mut c, &Surface { k: 0.03, half_width: 1.45 });
 
-    // N and R under the lobes, so the narrowest lobe stays visible along R.
-    d.vector(&mut c, s.n, 1.12, COLOR_N, "$N$");
-    d.vector(&mut c, s.r, 1.12, COLOR_R, "$R$");
-    let center = d.at(s.n * 0.5);
-    c.circle(center, RADIUS / 2.0, Some(DIFFUSE_FILL), None);
-    polar.curve(&mut c, &|t| diffuse(s.n, unit(t.to_degrees())), &diffuse_stroke);
-    for (&alpha, stroke) in ALPHAS.iter().zip(&strokes) {
-        polar.curve(&mut c, &|t| specular(s.n, s.l, unit(t.to_degrees()), alpha), stroke);
+    // The diffuse disc's fill first, then N and R over it, then the lobes' outlines over
+    // them (so the narrowest lobe stays visible along R).
+    c.circle(d.at(s.n * 0.5), RADIUS / 2.0, Some(DIFFUSE_FILL), None);
+    d.vector(&mut c, s.n, ARROW, COLOR_N, "$N$");
+    d.vector(&mut c, s.r, ARROW, COLOR_R, "$R$");
+    polar.curve(&mut c, &|t| diffuse(s.n, unit(t.to_degrees())), &entries[0].1.expect("a line sample"));
+    for (&alpha, (_, stroke)) in ALPHAS.iter().zip(&entries[2..]) {
+        let stroke = stroke.expect("a line sample");
+        polar.curve(&mut c, &|t| specular(s.n, s.l, unit(t.to_degrees()), alpha), &stroke);
     }
 
-    incident_ray(&mut c, &d, s.l, lang);
-
-    c.text(Point::from_xy(16.0, 14.0), NOTE.get(lang), &note_style(), Anchor::TOP_LEFT);
-    legend(&mut c, legend_top, &rows);
+    incident_ray(&mut c, &d, s.l, options.lang);
+    legend_strip(&mut c, Rect::from_xywh(16.0, LEGEND_TOP, legend_w, legend_h), &entries);
     Ok(c)
 }
 
@@ -107,47 +127,6 @@ fn incident_ray(canvas: &mut Canvas, d: &Diagram, l: DVec3, lang: super::Lang) {
     let side = if side.y < 0.0 { side } else { -side };
     let at = d.at(l * 0.95 + side * (6.0 / f64::from(d.unit)));
     label_beyond(canvas, at, side, INCIDENT.get(lang), &vector_style(COLOR_L).with_size(14.0));
-}
-
-/// One legend entry: a label, after a line sample when it has a stroke.
-type Entry = (String, Option<Stroke>);
-
-const SAMPLE: f32 = 26.0;
-const SAMPLE_GAP: f32 = 6.0;
-const SPACING: f32 = 20.0;
-const ROW: f32 = 22.0;
-
-fn entry_width((label, stroke): &Entry) -> f32 {
-    measure(label, &label_style()).width + if stroke.is_some() { SAMPLE + SAMPLE_GAP } else { 0.0 }
-}
-
-fn row_width(entries: &[Entry]) -> f32 {
-    entries.iter().map(entry_width).sum::<f32>() + SPACING * (entries.len().max(1) - 1) as f32
-}
-
-/// The legend's rows: all groups on one line when they fit in `width`, else one per group.
-fn legend_rows(groups: Vec<Vec<Entry>>, width: f32) -> Vec<Vec<Entry>> {
-    let one: Vec<Entry> = groups.concat();
-    if row_width(&one) <= width { vec![one] } else { groups }
-}
-
-/// Draws centred legend rows from `top`, `ROW` apart.
-fn legend(canvas: &mut Canvas, top: f32, rows: &[Vec<Entry>]) {
-    let style = label_style();
-    for (i, row) in rows.iter().enumerate() {
-        let y = top + ROW * (i as f32 + 0.5);
-        let mut x = (canvas.width() - row_width(row)) / 2.0;
-        for entry in row {
-            let (label, stroke) = entry;
-            let mut at = x;
-            if let Some(st) = stroke {
-                canvas.line(Point::from_xy(x, y), Point::from_xy(x + SAMPLE, y), st);
-                at += SAMPLE + SAMPLE_GAP;
-            }
-            canvas.text(Point::from_xy(at, y), label, &style, Anchor::MIDDLE_LEFT);
-            x += entry_width(entry) + SPACING;
-        }
-    }
 }
 
 #[cfg(test)]
@@ -192,9 +171,31 @@ mod tests {
         let c = build(&Options::default()).unwrap();
         let d = Diagram { origin: ORIGIN, unit: RADIUS };
         let s = vectors();
-        assert!(has_arrow_to(&c, d.origin, d.at(s.n * 1.12)));
-        assert!(has_arrow_to(&c, d.origin, d.at(s.r * 1.12)));
+        assert!(has_arrow_to(&c, d.origin, d.at(s.n * ARROW)));
+        assert!(has_arrow_to(&c, d.origin, d.at(s.r * ARROW)));
         assert!((s.r - unit(180.0 - L_DEG)).length() < 1e-12);
+    }
+
+    #[test]
+    fn the_diffuse_disc_is_filled_before_n_and_r_are_drawn() {
+        let c = build(&Options::default()).unwrap();
+        let d = Diagram { origin: ORIGIN, unit: RADIUS };
+        let s = vectors();
+        let centre = d.at(s.n * 0.5);
+        let disc = c
+            .drawn()
+            .iter()
+            .position(|x| {
+                let b = x.bounds();
+                matches!(x, crate::draw::Drawn::Shape { .. })
+                    && (b.center().x - centre.x).abs() < 0.5
+                    && (b.center().y - centre.y).abs() < 0.5
+                    && (b.width() - RADIUS).abs() < 0.5
+            })
+            .expect("the disc");
+        let first_arrow =
+            c.drawn().iter().position(|x| matches!(x, crate::draw::Drawn::Arrow { .. })).unwrap();
+        assert!(disc < first_arrow, "the disc (#{disc}) is filled over an arrow (#{first_arrow})");
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //!
 //! The scene (surface, L, V) is the one of figures 2 and 13.
 
-use super::common::{COLOR_L, COLOR_N, COLOR_R, COLOR_V, canvas, label_style, rgb};
+use super::common::{COLOR_L, COLOR_N, COLOR_R, COLOR_V, canvas, label_style, note_style, rgb};
 use super::diagram::{Diagram, HELPER, Surface, UNIT, label_beyond, notes, unit, vector_style, vectors};
 use super::{Figure, Options, Tr, tr};
 use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, Stroke};
@@ -16,10 +16,7 @@ use glam::DVec3;
 pub const FIGURE: Figure = Figure {
     id: "fig09-reflection-vector",
     number: 9,
-    caption: tr(
-        "Vectors in Blinn's lighting model (the slide computes the reflection vector $R$)",
-        "Векторы в модели освещения Блинна",
-    ),
+    caption: tr("Vectors in Blinn's lighting model", "Векторы в модели освещения Блинна"),
     not_computed: None,
     build,
 };
@@ -31,6 +28,10 @@ const ORIGIN: Point = Point { x: SIZE.0 / 2.0, y: 378.0 };
 
 /// The diagonal 2(N·L)N: a wide light arrow under N, so N stays visible on top of it.
 const COLOR_DIAGONAL: Color = rgb(160, 160, 160);
+
+/// What the figure is about (the lecture's caption names the model only).
+const REMARK: Tr =
+    tr("The slide computes the reflection vector $R$", "На слайде вычисляется вектор отражения $R$");
 
 const NOTES: [Tr; 3] = [
     tr("$R + L = 2(N·L)N$", "$R + L = 2(N·L)N$"),
@@ -90,6 +91,7 @@ fn build(options: &Options) -> Result<Canvas> {
     d.lamp(&mut c, s.l);
     d.eye(&mut c, s.v);
     notes(&mut c, Point::from_xy(16.0, 14.0), &NOTES, options);
+    c.text(Point::from_xy(w - 16.0, 16.0), REMARK.get(options.lang), &note_style(), Anchor::TOP_RIGHT);
     Ok(c)
 }
 

@@ -1,5 +1,6 @@
 //! Figure 10: the Phong model as a sum, ambient + diffuse + specular = Phong. Each panel
-//! is the same sphere rendered by the shader with only that term.
+//! is the same sphere rendered by the shader with only that term. As in the lecture, I_j
+//! is the light's intensity and I the total.
 
 use super::common::{self, canvas, draw_layers, label_style, operator_style, panel_title};
 use super::{Figure, Options, Tr, tr};
@@ -26,7 +27,7 @@ pub struct TermPanel {
     pub layer: Layer,
     /// Panel title.
     pub title: Tr,
-    /// The term's formula.
+    /// The term's formula (I_j the light's intensity, I the total).
     pub formula: Tr,
 }
 
@@ -40,12 +41,12 @@ pub const PANELS: [TermPanel; 4] = [
     TermPanel {
         layer: Layer::Term(Term::Diffuse),
         title: tr("Diffuse", "Диффузное"),
-        formula: tr("$k_d I max(0, N·L)$", "$k_d I max(0, N·L)$"),
+        formula: tr("$k_d I_j max(0, N·L)$", "$k_d I_j max(0, N·L)$"),
     },
     TermPanel {
         layer: Layer::Term(Term::Specular),
         title: tr("Specular", "Зеркальное"),
-        formula: tr("$k_s I max(0, R·V)^α$", "$k_s I max(0, R·V)^α$"),
+        formula: tr("$k_s I_j max(0, R·V)^α$", "$k_s I_j max(0, R·V)^α$"),
     },
     TermPanel {
         layer: Layer::Total,
@@ -115,4 +116,19 @@ pub fn build_sum(options: &Options, scene: &Scene, panels: &[TermPanel]) -> Resu
 
 fn build(options: &Options) -> Result<Canvas> {
     build_sum(options, &scene(0.25), &PANELS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_light_is_i_j_and_the_total_is_i() {
+        for lang in [super::super::Lang::En, super::super::Lang::Ru] {
+            for panel in &PANELS[1..3] {
+                assert!(panel.formula.get(lang).contains(" I_j "), "{}", panel.formula.get(lang));
+            }
+            assert_eq!(PANELS[3].formula.get(lang), "$I$");
+        }
+    }
 }

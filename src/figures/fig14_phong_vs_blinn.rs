@@ -9,8 +9,9 @@
 //! panel the RMS difference from the Phong panel of its column is printed.
 #![allow(non_snake_case)] // L, V, R, N, H are the lecture's names.
 
-use super::common::{self, COLOR_L, canvas, label_style, note_style, title_style};
+use super::common::{self, COLOR_L, Projector, canvas, label_style, note_style, title_style};
 use super::{Figure, Options, Tr, tr};
+use crate::bench::error8;
 use crate::camera::{Camera, Projection};
 use crate::color::encode_rgb;
 use crate::draw::{Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, measure};
@@ -74,14 +75,11 @@ const FOOTNOTE: Tr = tr(
 /// dark plane.
 const COLOR_CUTOFF: Color = common::rgb(120, 185, 240);
 
-/// The sky above the plane's horizon: light grey, so that the panel reads as a picture.
-const SKY: Rgb = Rgb::splat(0.5);
-
 /// Position of the plane's point light: low above the plane, ahead of the viewer.
 pub const LAMP: DVec3 = DVec3::new(0.0, 0.5, 0.4);
 
 /// The blue plastic sphere, lit from the upper left, with shininess `alpha`; its outline
-/// antialiased by exact coverage (the shading inside is smooth: one sample a pixel).
+/// antialiased by exact coverage, one sample a pixel (the shading inside is smooth).
 #[must_use]
 pub fn sphere_scene(model: SpecularModel, alpha: f64) -> Scene {
     let blue = Rgb::new(0.10, 0.22, 0.55);
@@ -129,7 +127,8 @@ pub fn plane_scene(model: SpecularModel, alpha: f64) -> Scene {
     Scene {
         model,
         ambient: Rgb::ZERO,
-        background: SKY,
+        // Never seen: the plane fills the panel (the horizon is above the image).
+        background: Rgb::ZERO,
         camera: plane_camera(),
         objects: vec![Object { surface: Surface::Heightfield(plane), material, shading: Shading::Phong }],
         lights: vec![light],
@@ -149,98 +148,54 @@ pub fn cutoff_circle(lamp: DVec3, eye: DVec3) -> (DVec2, f64) {
 }
 
 /// RMS difference of two equally sized opaque images in 8-bit levels, over the pixels that
-/// are not `background` in either (the object's pixels).
+/// are not `background` in either (the object's pixels), or over all of them when there is
+/// no background to leave out: [`error8`] with that mask.
 #[must_use]
-pub fn rms_levels(a: &Pixmap, b: &Pixmap, background: [u8; 3]) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (pa, pb) in a.data().chunks_exact(4).zip(b.data().chunks_exact(4)) {
-        if pa[..3] == background && pb[..3] == background {
-            continue;
-        }
-        sum += (0..3).map(|k| (f64::from(pa[k]) - f64::from(pb[k])).powi(2)).sum::<f64>();
-        n += 3;
-    }
-    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+pub fn rms_levels(a: &Pixmap, b: &Pixmap, background: Option<[u8; 3]>) -> f64 {
+    let Some(background) = background else { return error8(a.data(), b.data(), None).rms };
+    let mask: Vec<bool> = a
+        .data()
+        .chunks_exact(4)
+        .zip(b.data().chunks_exact(4))
+        .map(|(pa, pb)| pa[..3] != background || pb[..3] != background)
+        .collect();
+    error8(a.data(), b.data(), Some(&mask)).rms
 }
 
-/// Clips segment a–b to `rect` (Liang–Barsky); `None` when it misses.
-fn clip_segment(a: Point, b: Point, rect: Rect) -> Option<(Point, Point)> {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    for (p, q) in
-        [(-dx, a.x - rect.left), (dx, rect.right - a.x), (-dy, a.y - rect.top), (dy, rect.bottom - a.y)]
-    {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-            continue;
-        }
-        let t = q / p;
-        if p < 0.0 {
-            t0 = t0.max(t);
-        } else {
-            t1 = t1.min(t);
-        }
-    }
-    let at = |t: f32| Point::from_xy(a.x + t * dx, a.y + t * dy);
-    (t0 < t1).then(|| (at(t0), at(t1)))
-}
-
-/// World point → canvas point inside the image `rect` of a render by `camera`.
-fn to_canvas(camera: &Camera, p: DVec3, rect: Rect) -> Option<Point> {
-    let q = camera.project(p, f64::from(rect.width()), f64::from(rect.height()))?;
-    Some(Point::from_xy(rect.left + q.x as f32, rect.top + q.y as f32))
-}
-
-/// The cut-off circle's visible parts inside `rect`, as polylines in canvas coordinates.
-fn cutoff_polylines(camera: &Camera, rect: Rect) -> Vec<Vec<Point>> {
-    let (c, r) = cutoff_circle(LAMP, camera.eye);
+/// The cut-off circle's projection over the render in `rect` of the plane (`scene`), as
+/// polylines in canvas coordinates (split where a point cannot be projected; they run
+/// beyond `rect`, to be drawn clipped to it).
+fn cutoff_polylines(scene: &Scene, rect: Rect, options: &Options) -> Vec<Vec<Point>> {
+    let proj = Projector::new(scene, rect, options);
+    let (c, r) = cutoff_circle(LAMP, scene.camera.eye);
     let n = 360;
-    let pts: Vec<Option<Point>> = (0..=n)
+    let pts: Vec<Point> = (0..=n)
         .map(|i| {
             let t = std::f64::consts::TAU * f64::from(i) / f64::from(n);
-            to_canvas(camera, (c + r * DVec2::new(t.cos(), t.sin())).extend(0.0), rect)
+            proj.at((c + r * DVec2::new(t.cos(), t.sin())).extend(0.0))
         })
         .collect();
-    let mut runs: Vec<Vec<Point>> = Vec::new();
-    let mut open = false;
-    for w in pts.windows(2) {
-        let Some((a, b)) = w[0].zip(w[1]).and_then(|(a, b)| clip_segment(a, b, rect)) else {
-            open = false;
-            continue;
-        };
-        match runs.last_mut() {
-            Some(run) if open && run.last() == Some(&a) => run.push(b),
-            _ => runs.push(vec![a, b]),
-        }
-        // A run continues only while the segment's end was not clipped.
-        open = Some(b) == w[1];
-    }
-    runs
+    pts.split(|p| !p.is_finite()).filter(|run| run.len() >= 2).map(<[Point]>::to_vec).collect()
 }
 
-/// Draws the R·V = 0 circle and the lamp over a plane render in `rect`; labels the circle
-/// when asked, at its far side.
-fn plane_overlay(c: &mut Canvas, rect: Rect, label: bool) {
-    let camera = plane_camera();
+/// Draws the R·V = 0 circle (clipped to the panel) and the lamp over the render of the
+/// plane (`scene`) in `rect`; labels the circle when asked, at its far side.
+fn plane_overlay(c: &mut Canvas, scene: &Scene, rect: Rect, label: bool, options: &Options) {
+    let proj = Projector::new(scene, rect, options);
     let dashed = Stroke::new(1.3, COLOR_CUTOFF).dashed(5.0, 3.5);
-    for run in cutoff_polylines(&camera, rect) {
-        c.polyline(&run, &dashed);
-    }
-    if let (Some(lamp), Some(foot)) =
-        (to_canvas(&camera, LAMP, rect), to_canvas(&camera, LAMP.truncate().extend(0.0), rect))
-    {
-        c.line(lamp, foot, &Stroke::new(1.0, COLOR_L).dashed(2.5, 2.0));
-        c.circle(lamp, 3.5, Some(COLOR_L), Some(&Stroke::new(1.0, Color::WHITE)));
-    }
-    if label {
-        let (centre, r) = cutoff_circle(LAMP, camera.eye);
-        let far = (centre + DVec2::new(0.0, r)).extend(0.0);
-        if let Some(p) = to_canvas(&camera, far, rect) {
-            let style = note_style().with_color(COLOR_CUTOFF);
-            c.text(Point::from_xy(p.x + 40.0, p.y - 3.0), CUTOFF, &style, Anchor::BOTTOM_CENTER);
+    c.with_clip_rect(rect, |c| {
+        for run in cutoff_polylines(scene, rect, options) {
+            c.polyline(&run, &dashed);
         }
+    });
+    let (lamp, foot) = (proj.at(LAMP), proj.at(LAMP.truncate().extend(0.0)));
+    c.line(lamp, foot, &Stroke::new(1.0, COLOR_L).dashed(2.5, 2.0));
+    c.circle(lamp, 3.5, Some(COLOR_L), Some(&Stroke::new(1.0, Color::WHITE)));
+    if label {
+        let (centre, r) = cutoff_circle(LAMP, scene.camera.eye);
+        let p = proj.at((centre + DVec2::new(0.0, r)).extend(0.0));
+        let style = note_style().with_color(COLOR_CUTOFF);
+        c.text(Point::from_xy(p.x + 40.0, p.y - 3.0), CUTOFF, &style, Anchor::BOTTOM_CENTER);
     }
 }
 
@@ -350,15 +305,18 @@ fn build(options: &Options) -> Result<Canvas> {
         let mut phong: Option<Pixmap> = None;
         for (row, r) in ROWS.iter().enumerate() {
             let rect = l.image(row, col);
-            // Sphere outlines: 3 × 3 sub-samples in edge pixels. The plane fills its panel
-            // and its shading is smooth (a kink at R·V = 0, no jump): one sample a pixel.
-            let samples = if col < SPHERE_ALPHAS.len() { 3 } else { 1 };
+            // One sample a pixel everywhere: the spheres' outlines get their exact coverage
+            // (orthographic analytic spheres), and the plane fills its panel with smooth
+            // shading (a kink at R·V = 0, no jump).
             let scene = cell_scene(r, col);
-            let background = encode_rgb(scene.background, scene.image.encoding);
-            let image = render(&common::sized(&scene, rect, samples, options))?;
+            // The spheres' background is left out of the difference; the plane fills its
+            // panel (its dark far pixels may match the unseen background's black).
+            let background =
+                (col < SPHERE_ALPHAS.len()).then(|| encode_rgb(scene.background, scene.image.encoding));
+            let image = render(&common::sized(&scene, rect, 1, options))?;
             c.draw_image(&image, rect);
             if col == SPHERE_ALPHAS.len() {
-                plane_overlay(&mut c, rect, row == 0);
+                plane_overlay(&mut c, &scene, rect, row == 0, options);
             }
             match &phong {
                 None => phong = Some(image),
@@ -411,16 +369,23 @@ mod tests {
     }
 
     /// The drawn circle's points project onto the plane render where the circle is: each
-    /// drawn vertex, cast back through the camera, meets the plane on the circle.
+    /// drawn vertex inside the panel, cast back through the camera, meets the plane on the
+    /// circle.
     #[test]
     fn drawn_cutoff_lies_on_the_circle() {
-        let camera = plane_camera();
+        let scene = plane_scene(SpecularModel::Phong, PLANE_ALPHA);
+        let camera = scene.camera;
         let rect = Rect::from_xywh(10.0, 20.0, 250.0, 160.0);
+        let options = Options::default();
         let (c, r) = cutoff_circle(LAMP, camera.eye);
-        let runs = cutoff_polylines(&camera, rect);
-        assert!(runs.iter().map(Vec::len).sum::<usize>() > 20, "the circle is visible");
+        let inside: Vec<Point> = cutoff_polylines(&scene, rect, &options)
+            .into_iter()
+            .flatten()
+            .filter(|p| rect.contains(*p))
+            .collect();
+        assert!(inside.len() > 20, "the circle is visible");
         let aspect = f64::from(rect.width() / rect.height());
-        for a in runs.into_iter().flatten() {
+        for a in inside {
             let u = f64::from((a.x - rect.left) / rect.width()) - 0.5;
             let v = 0.5 - f64::from((a.y - rect.top) / rect.height());
             let ray = camera.ray(u, v, aspect);
@@ -430,11 +395,36 @@ mod tests {
     }
 
     #[test]
-    fn clipping_keeps_segments_inside() {
-        let rect = Rect::from_xywh(0.0, 0.0, 10.0, 10.0);
-        let (a, b) = clip_segment(Point::from_xy(-5.0, 5.0), Point::from_xy(15.0, 5.0), rect).unwrap();
-        assert_eq!((a.x, b.x), (0.0, 10.0));
-        assert!(clip_segment(Point::from_xy(-5.0, -1.0), Point::from_xy(15.0, -1.0), rect).is_none());
+    fn the_dashed_circle_stays_inside_its_panel() {
+        let options = Options::default();
+        let c = build(&options).unwrap();
+        let l = layout(&options);
+        let panels: Vec<Rect> = (0..ROWS.len()).map(|row| l.image(row, SPHERE_ALPHAS.len())).collect();
+        // Every recorded shape over a plane panel's area lies within that panel.
+        for d in c.drawn() {
+            let b = d.bounds();
+            for p in &panels {
+                if matches!(d, crate::draw::Drawn::Shape { .. }) && b.intersects(p) {
+                    assert!(p.contains_rect(&b, 1.0), "{b:?} leaves the panel {p:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_panel_renders_at_one_sample_a_pixel() {
+        for row in &ROWS {
+            for col in 0..=SPHERE_ALPHAS.len() {
+                let scene = cell_scene(row, col);
+                let sized =
+                    common::sized(&scene, Rect::from_xywh(0.0, 0.0, 40.0, 30.0), 1, &Options::default());
+                assert_eq!(sized.image.samples, 1);
+                let want =
+                    if col < SPHERE_ALPHAS.len() { Antialias::Coverage } else { Antialias::Supersample };
+                assert_eq!(sized.image.antialias, want);
+                render(&sized).unwrap();
+            }
+        }
     }
 
     #[test]
@@ -444,16 +434,19 @@ mod tests {
         a.data_mut().copy_from_slice(&[255, 255, 255, 255, 10, 20, 30, 255]);
         b.data_mut().copy_from_slice(&[255, 255, 255, 255, 13, 24, 30, 255]);
         let want = ((9.0 + 16.0) / 3.0f64).sqrt();
-        assert!((rms_levels(&a, &b, [255; 3]) - want).abs() < 1e-12);
+        assert!((rms_levels(&a, &b, Some([255; 3])) - want).abs() < 1e-12);
+        let all = ((9.0 + 16.0) / 6.0f64).sqrt();
+        assert!((rms_levels(&a, &b, None) - all).abs() < 1e-12);
     }
 
     /// The lamp is drawn where the render's camera sees it: the ray back through the
     /// drawn dot passes through the light.
     #[test]
     fn lamp_dot_is_over_the_light() {
-        let camera = plane_camera();
+        let scene = plane_scene(SpecularModel::Phong, PLANE_ALPHA);
+        let camera = scene.camera;
         let rect = Rect::from_xywh(10.0, 20.0, 300.0, 160.0);
-        let p = to_canvas(&camera, LAMP, rect).unwrap();
+        let p = Projector::new(&scene, rect, &Options::default()).at(LAMP);
         assert!(p.x > rect.left && p.x < rect.right && p.y > rect.top && p.y < rect.bottom);
         let u = f64::from((p.x - rect.left) / rect.width()) - 0.5;
         let v = 0.5 - f64::from((p.y - rect.top) / rect.height());
