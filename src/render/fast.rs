@@ -609,15 +609,20 @@ fn orthographic_hit(s: &SphereF, x_first: f64, y: f64, step: f64) -> Option<Hit8
     let z = (r2 - d2).max(f32x8::ZERO).sqrt();
     // Distances along the view from the image plane to the near and far crossings.
     let centre = f32x8::splat(-s.c.z as f32);
-    let (near, far) = (centre - z, centre + z);
-    let front = near.simd_gt(f32x8::ZERO);
+    let near = centre - z;
     // No early return when no lane hits: coverage mode needs d² of lanes just outside.
-    let mask = d2.simd_le(r2) & (front | far.simd_gt(f32x8::ZERO));
-    let z = front.select(z, -z);
+    let (mask, depth, z) = if -s.c.z > s.radius {
+        // The whole sphere is in front of the image plane: the near crossing, always.
+        (d2.simd_le(r2), near, z)
+    } else {
+        let far = centre + z;
+        let front = near.simd_gt(f32x8::ZERO);
+        (d2.simd_le(r2) & (front | far.simd_gt(f32x8::ZERO)), front.select(near, far), front.select(z, -z))
+    };
     let inv_r = f32x8::splat(1.0 / r);
     let N = V3 { x: dx * inv_r, y: dy * inv_r, z: z * inv_r };
     let P = V3 { x: dx, y: dy, z };
-    Some(Hit8 { mask, depth: front.select(near, far), d2, N, P, V: V3::splat([0.0, 0.0, 1.0]) })
+    Some(Hit8 { mask, depth, d2, N, P, V: V3::splat([0.0, 0.0, 1.0]) })
 }
 
 /// Perspective: rays from the eye through image-plane (x, y) at unit distance, the stable
