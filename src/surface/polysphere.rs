@@ -127,18 +127,15 @@ impl PolySphere {
         if crossing.t[1] <= 0.0 {
             return None;
         }
-        let mut best: Option<(f64, usize)> = None;
-        self.for_each_candidate(crossing.offset[0], |f| {
-            let face = &self.faces[f];
-            let denom = face.normal.dot(ray.dir);
-            if denom < 0.0 {
-                let t = (face.offset - face.normal.dot(ray.origin)) / denom;
-                if best.is_none_or(|(bt, _)| t > bt) {
-                    best = Some((t, f));
-                }
-            }
-        });
-        let (t, f) = best?;
+        let entry = crossing.offset[0];
+        // Most rays enter through a face next to where they enter the sphere: try those
+        // first. If the best of them does not contain its point, the entry face was not
+        // among them (a point on a face's polygon is on the polyhedron, so it would be the
+        // first hit): then try every face within reach.
+        let (t, f) = match self.best_plane(ray, |visit| self.for_each_neighbour(entry, visit)) {
+            Some((t, f)) if t > 0.0 && self.face_contains(f, ray.at(t)) => (t, f),
+            _ => self.best_plane(ray, |visit| self.for_each_candidate(entry, visit))?,
+        };
         let point = ray.at(t);
         if t <= 0.0 || !self.face_contains(f, point) {
             return None;
@@ -148,16 +145,43 @@ impl PolySphere {
         Some(Hit { t, point, normal: face.normal, patch: Some(patch) })
     }
 
+    /// Among the faces `faces` visits, the front-facing one whose plane the ray crosses
+    /// last, and where.
+    fn best_plane(&self, ray: &Ray, faces: impl FnOnce(&mut dyn FnMut(usize))) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        faces(&mut |f| {
+            let face = &self.faces[f];
+            let denom = face.normal.dot(ray.dir);
+            if denom < 0.0 {
+                let t = (face.offset - face.normal.dot(ray.origin)) / denom;
+                if best.is_none_or(|(bt, _)| t > bt) {
+                    best = Some((t, f));
+                }
+            }
+        });
+        best
+    }
+
+    /// The face of the cell in direction `offset` and its eight neighbours.
+    fn for_each_neighbour(&self, offset: DVec3, visit: &mut dyn FnMut(usize)) {
+        let (theta, phi) = polar_angles(offset);
+        let band = ((theta / PI * self.rings as f64) as usize).min(self.rings - 1);
+        let seg = ((phi / (2.0 * PI) * self.segments as f64) as isize).min(self.segments as isize - 1);
+        for b in band.saturating_sub(1)..=(band + 1).min(self.rings - 1) {
+            for ds in -1..=1 {
+                visit(b * self.segments + (seg + ds).rem_euclid(self.segments as isize) as usize);
+            }
+        }
+    }
+
     /// Calls `visit` with every face that can be the entry face of a ray entering the
     /// circumscribed sphere in direction `offset` from the centre.
-    fn for_each_candidate(&self, offset: DVec3, mut visit: impl FnMut(usize)) {
+    fn for_each_candidate(&self, offset: DVec3, visit: &mut dyn FnMut(usize)) {
         if self.faces.len() <= BRUTE_FACES {
             (0..self.faces.len()).for_each(visit);
             return;
         }
-        let r = offset.length().max(f64::MIN_POSITIVE);
-        let theta = (offset.y / r).clamp(-1.0, 1.0).acos();
-        let phi = offset.z.atan2(offset.x).rem_euclid(2.0 * PI);
+        let (theta, phi) = polar_angles(offset);
         let (band_angle, seg_angle) = (PI / self.rings as f64, 2.0 * PI / self.segments as f64);
         let rho = self.reach;
         let extra = self.bulge_bands as f64 + 1.0;
@@ -173,7 +197,7 @@ impl PolySphere {
         for b in lo..=hi {
             let row = b * self.segments;
             if all {
-                (row..row + self.segments).for_each(&mut visit);
+                (row..row + self.segments).for_each(&mut *visit);
             } else {
                 for ds in -reach..=reach {
                     visit(row + (seg + ds).rem_euclid(self.segments as isize) as usize);
@@ -230,6 +254,12 @@ fn uv_vertices(sphere: &Sphere, segments: usize, rings: usize) -> Vec<DVec3> {
     }
     v.push(sphere.center - sphere.radius * DVec3::Y);
     v
+}
+
+/// The polar angle from +y and the azimuth from +x towards +z of a direction.
+fn polar_angles(offset: DVec3) -> (f64, f64) {
+    let r = offset.length().max(f64::MIN_POSITIVE);
+    ((offset.y / r).clamp(-1.0, 1.0).acos(), offset.z.atan2(offset.x).rem_euclid(2.0 * PI))
 }
 
 /// How many bands the central projection of a latitude chord reaches beyond its ring: the
