@@ -530,8 +530,16 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
         let ends = poly.first().zip(poly.last()).map(|(a, b)| (mesh_of(&a.variant), mesh_of(&b.variant)));
         let label = match ends {
             Some((coarse, fine)) if r.group == POLYGONAL => {
+                // Each line labelled at its coarse end; the fine ends, where the three
+                // lines meet, once.
                 let mesh = mesh_of(&r.variant);
-                if mesh == coarse || mesh == fine { short_label(&r.variant) } else { String::new() }
+                if mesh == coarse {
+                    short_label(&r.variant)
+                } else if mesh == fine && r.variant.starts_with("flat") {
+                    format!("{fine}: flat, Gouraud, Phong")
+                } else {
+                    String::new()
+                }
             }
             _ => short_label(&r.variant),
         };

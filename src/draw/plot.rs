@@ -383,26 +383,47 @@ impl Plot {
         for &(i, p) in &shown {
             let Some(label) = labels.get(i).filter(|l| !l.is_empty()) else { continue };
             let m = measure(label, style);
-            let d = half + 3.0;
-            let k = d * std::f32::consts::FRAC_1_SQRT_2;
-            // (offset from the point, which corner of the label box sits there)
-            let spots = [
-                ((k, -k), Anchor::BOTTOM_LEFT),
-                ((-k, -k), Anchor::BOTTOM_RIGHT),
-                ((k, k), Anchor::TOP_LEFT),
-                ((-k, k), Anchor::TOP_RIGHT),
-                ((d, 0.0), Anchor::MIDDLE_LEFT),
-                ((-d, 0.0), Anchor::MIDDLE_RIGHT),
-                ((0.0, -d), Anchor::BOTTOM_CENTER),
-                ((0.0, d), Anchor::TOP_CENTER),
-            ];
-            let place = |(dx, dy): (f32, f32), anchor: Anchor| {
-                anchored_box(Point::from_xy(p.x + dx, p.y + dy), &m, anchor)
-            };
             let fits = |r: &Rect| a.contains_rect(r, 0.01) && !taken.iter().any(|t| t.intersects(r));
-            let (off, anchor) =
-                spots.iter().copied().find(|&(o, an)| fits(&place(o, an))).unwrap_or(spots[0]);
-            let r = canvas.text(Point::from_xy(p.x + off.0, p.y + off.1), label, style, anchor);
+            let overlap = |r: &Rect| -> f32 {
+                let outside = if a.contains_rect(r, 0.01) { 0.0 } else { 1e6 };
+                outside
+                    + taken
+                        .iter()
+                        .filter_map(|t| t.intersection(r))
+                        .map(|x| x.width() * x.height())
+                        .sum::<f32>()
+            };
+            // Eight spots around the point, then the same further out (with a leader line);
+            // if none is free, the one that overlaps least.
+            let mut candidates = Vec::with_capacity(32);
+            for ring in 0..4 {
+                let d = half + 3.0 + ring as f32 * (m.ascent + m.descent + 4.0);
+                let k = d * std::f32::consts::FRAC_1_SQRT_2;
+                for (off, anchor) in [
+                    ((k, -k), Anchor::BOTTOM_LEFT),
+                    ((-k, -k), Anchor::BOTTOM_RIGHT),
+                    ((k, k), Anchor::TOP_LEFT),
+                    ((-k, k), Anchor::TOP_RIGHT),
+                    ((d, 0.0), Anchor::MIDDLE_LEFT),
+                    ((-d, 0.0), Anchor::MIDDLE_RIGHT),
+                    ((0.0, -d), Anchor::BOTTOM_CENTER),
+                    ((0.0, d), Anchor::TOP_CENTER),
+                ] {
+                    let at = Point::from_xy(p.x + off.0, p.y + off.1);
+                    candidates.push((ring, at, anchor, anchored_box(at, &m, anchor)));
+                }
+            }
+            let chosen = candidates.iter().find(|c| fits(&c.3)).unwrap_or_else(|| {
+                candidates
+                    .iter()
+                    .min_by(|x, y| overlap(&x.3).total_cmp(&overlap(&y.3)))
+                    .expect("32 candidates")
+            });
+            let (ring, at, anchor, _) = *chosen;
+            if ring > 0 {
+                canvas.line(p, at, &Stroke::new(0.6, self.style.grid.color));
+            }
+            let r = canvas.text(at, label, style, anchor);
             taken.push(r);
             boxes.push(r);
         }
