@@ -421,7 +421,7 @@ impl Plot {
             });
             let (ring, at, anchor, _) = *chosen;
             if ring > 0 {
-                canvas.line(p, at, &Stroke::new(0.6, self.style.grid.color));
+                canvas.line(p, at, &Stroke::new(0.8, Color::from_rgba8(140, 140, 140, 255)));
             }
             let r = canvas.text(at, label, style, anchor);
             taken.push(r);
