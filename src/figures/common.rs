@@ -146,6 +146,22 @@ pub fn sized(scene: &Scene, rect: Rect, samples: u32, options: &Options) -> Scen
     s
 }
 
+/// A perspective camera over a floor (+z up) at `eye` looking at `target`, with a vertical
+/// field of view of `fov_deg` degrees.
+///
+/// # Panics
+/// If `eye` = `target` or the view is vertical (fixed figure cameras are neither).
+#[must_use]
+pub fn floor_camera(eye: DVec3, target: DVec3, fov_deg: f64) -> Camera {
+    Camera::look_at(
+        eye,
+        target,
+        DVec3::Z,
+        crate::camera::Projection::Perspective { fov_y: fov_deg.to_radians() },
+    )
+    .expect("a fixed figure camera is not degenerate")
+}
+
 /// An analytic sphere object.
 #[must_use]
 pub fn sphere(center: DVec3, radius: f64, material: Material) -> Object {

@@ -4,9 +4,11 @@
 //! points the normal N shows why one faces the light (N·L near 1) and one does not
 //! (N·L < 0: ambient only). No specular term: I = k_a·I_a + k_d·I_0·max(0, N·L).
 
-use super::common::{COLOR_L, COLOR_N, Projector, canvas, draw_render, note_style, panel_title, tag};
+use super::common::{
+    COLOR_L, COLOR_N, Projector, canvas, draw_render, floor_camera, note_style, panel_title, tag,
+};
 use super::{Figure, Options, Tr, tr};
-use crate::camera::{Camera, Projection};
+use crate::camera::Camera;
 use crate::draw::{Anchor, ArrowStyle, Canvas, Color, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Emitter, Light, Material, Rgb, SpecularModel};
@@ -61,13 +63,7 @@ fn heightfield() -> Heightfield {
 }
 
 fn camera() -> Camera {
-    Camera::look_at(
-        DVec3::new(0.3, -8.2, 4.6),
-        DVec3::new(0.2, 0.9, 0.2),
-        DVec3::Z,
-        Projection::Perspective { fov_y: 36f64.to_radians() },
-    )
-    .expect("fixed camera")
+    floor_camera(DVec3::new(0.3, -8.2, 4.6), DVec3::new(0.2, 0.9, 0.2), 36.0)
 }
 
 /// The figure's scene: matte blue-grey clay under one directional light and a moderate

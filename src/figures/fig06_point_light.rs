@@ -7,13 +7,13 @@
 //! (plus the dim ambient term).
 
 use super::common::{
-    COLOR_L, COLOR_N, GREY, INK, SERIES, draw_render, label_style, legend_height, legend_strip, note_style,
-    two_panels,
+    COLOR_L, COLOR_N, GREY, INK, SERIES, draw_render, floor_camera, label_style, legend_height, legend_strip,
+    note_style, two_panels,
 };
 use super::common::{Projector, tag};
 use super::diagram::label_beyond;
 use super::{Figure, Options, Tr, tr};
-use crate::camera::{Camera, Projection};
+use crate::camera::Camera;
 use crate::draw::{Anchor, ArrowStyle, Axis, Canvas, Plot, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Attenuation, Emitter, Light, Material, Rgb, SpecularModel};
@@ -63,13 +63,7 @@ const NORMAL_LENGTH: f64 = 1.1;
 const LAMP_SIZE: f32 = 34.0;
 
 fn camera() -> Camera {
-    Camera::look_at(
-        DVec3::new(0.0, -7.5, 6.5),
-        DVec3::new(0.0, 1.2, 0.3),
-        DVec3::Z,
-        Projection::Perspective { fov_y: 42f64.to_radians() },
-    )
-    .expect("fixed camera")
+    floor_camera(DVec3::new(0.0, -7.5, 6.5), DVec3::new(0.0, 1.2, 0.3), 42.0)
 }
 
 /// The figure's scene: a matte warm-grey floor (z = 0, large enough to fill the view), a dim

@@ -5,10 +5,10 @@
 //! the render's camera. Beside it, one spot in side view: the axis D, the outer angle
 //! θ_outer, a ray at angle θ, and the lobe cos^α θ cut off at θ_outer.
 
-use super::common::{GREY, INK, draw_render, label_style, note_style, rgb, two_panels};
+use super::common::{GREY, INK, draw_render, floor_camera, label_style, note_style, rgb, two_panels};
 use super::common::{Projector, tag};
 use super::{Figure, Options, Tr, tr};
-use crate::camera::{Camera, Projection};
+use crate::camera::Camera;
 use crate::draw::{Anchor, AngleStyle, ArrowStyle, Canvas, Color, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Attenuation, Emitter, Light, Material, Rgb, SpecularModel, SpotCone};
@@ -88,13 +88,7 @@ const SIDE: (f32, f32) = (300.0, 340.0);
 const SAMPLES: u32 = 2;
 
 fn camera() -> Camera {
-    Camera::look_at(
-        DVec3::new(0.0, -7.6, 6.4),
-        DVec3::new(0.0, 0.9, 1.0),
-        DVec3::Z,
-        Projection::Perspective { fov_y: 40f64.to_radians() },
-    )
-    .expect("fixed camera")
+    floor_camera(DVec3::new(0.0, -7.6, 6.4), DVec3::new(0.0, 0.9, 1.0), 40.0)
 }
 
 impl Spot {

@@ -9,7 +9,7 @@
 //! panel the RMS difference from the Phong panel of its column is printed.
 #![allow(non_snake_case)] // L, V, R, N, H are the lecture's names.
 
-use super::common::{self, COLOR_L, Projector, canvas, label_style, note_style, title_style};
+use super::common::{self, COLOR_L, Projector, canvas, floor_camera, label_style, note_style, title_style};
 use super::{Figure, Options, Tr, tr};
 use crate::bench::error8;
 use crate::camera::{Camera, Projection};
@@ -105,13 +105,7 @@ pub fn sphere_scene(model: SpecularModel, alpha: f64) -> Scene {
 /// (and the far edge of the plane) is just above the top of the image.
 #[must_use]
 pub fn plane_camera() -> Camera {
-    Camera::look_at(
-        DVec3::new(0.0, -4.0, 1.0),
-        DVec3::ZERO,
-        DVec3::Z,
-        Projection::Perspective { fov_y: 26f64.to_radians() },
-    )
-    .expect("fixed camera")
+    floor_camera(DVec3::new(0.0, -4.0, 1.0), DVec3::ZERO, 26.0)
 }
 
 /// A dark grey glossy plane z = 0 under the point light [`LAMP`], seen by
