@@ -27,6 +27,11 @@ fn scene_with(objects: Vec<Object>, lights: Vec<Light>, size: u32) -> Scene {
     }
 }
 
+/// A camera at `eye` looking at the origin, +y up.
+fn looking_at_origin(eye: DVec3, projection: Projection) -> Camera {
+    Camera::look_at(eye, DVec3::ZERO, DVec3::Y, projection).unwrap()
+}
+
 fn px(p: &Pixmap, x: u32, y: u32) -> [u8; 3] {
     let c = p.pixel(x, y).unwrap();
     [c.red(), c.green(), c.blue()]
@@ -188,13 +193,7 @@ fn unit_sphere_from_a_million_units_shades_like_from_ten() {
     };
     let near = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64);
     let mut far = near.clone();
-    far.camera = Camera::look_at(
-        DVec3::new(0.0, 0.0, 1e6),
-        DVec3::ZERO,
-        DVec3::Y,
-        Projection::Orthographic { view_height: 2.5 },
-    )
-    .unwrap();
+    far.camera = looking_at_origin(DVec3::new(0.0, 0.0, 1e6), Projection::Orthographic { view_height: 2.5 });
     assert_eq!(render(&near).unwrap().data(), render(&far).unwrap().data());
 }
 
@@ -208,13 +207,10 @@ fn spheres_of_radius_1e_minus_6_and_1e6_look_alike() {
     let reference = render(&scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 64)).unwrap();
     for r in [1e-6, 1e6] {
         let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![light], 64);
-        s.camera = Camera::look_at(
+        s.camera = looking_at_origin(
             DVec3::new(0.0, 0.0, 10.0 * r),
-            DVec3::ZERO,
-            DVec3::Y,
             Projection::Orthographic { view_height: 2.5 * r },
-        )
-        .unwrap();
+        );
         let img = render(&s).unwrap();
         let max_diff = img.data().iter().zip(reference.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
         assert!(max_diff <= 1, "radius {r}: {max_diff} levels");
@@ -325,7 +321,7 @@ fn sphere_scenes() -> Vec<Scene> {
             let mut s = scene_with(objects.clone(), lights.clone(), 120);
             s.model = model;
             s.ambient = Rgb::splat(0.3);
-            s.camera = Camera::look_at(DVec3::new(0.5, 1.0, 6.0), DVec3::ZERO, DVec3::Y, projection).unwrap();
+            s.camera = looking_at_origin(DVec3::new(0.5, 1.0, 6.0), projection);
             out.push(s);
         }
     }
@@ -397,8 +393,7 @@ fn spheres_behind_or_around_the_eye_look_the_same_on_both_paths() {
     ];
     for (k, (object, projection)) in cases.into_iter().enumerate() {
         let mut scene = scene_with(vec![object], vec![light], 64);
-        scene.camera =
-            Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, DVec3::Y, projection).unwrap();
+        scene.camera = looking_at_origin(DVec3::new(0.0, 0.0, 10.0), projection);
         let fast = render(&scene).unwrap();
         let exact = encode(&render_linear(&scene, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
         let worst = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
@@ -431,13 +426,8 @@ fn coverage_orders_overlapping_spheres_by_depth_at_the_pixel() {
         sphere_object(DVec3::new(10.0, 0.0, -2.0), 1.5, blue),
     ];
     let mut scene = scene_with(objects, vec![], 96);
-    scene.camera = Camera::look_at(
-        DVec3::new(0.0, 0.0, 10.0),
-        DVec3::ZERO,
-        DVec3::Y,
-        Projection::Orthographic { view_height: 30.0 },
-    )
-    .unwrap();
+    scene.camera =
+        looking_at_origin(DVec3::new(0.0, 0.0, 10.0), Projection::Orthographic { view_height: 30.0 });
     let mut dense = scene.clone();
     dense.image.samples = 16;
     let want = encode(&render_linear(&dense, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
@@ -452,13 +442,10 @@ fn scenes_beyond_f32_take_the_f64_path() {
     let m = Material { k_d: Rgb::splat(0.6), ..Material::default() };
     for r in [1e-25, 1e30] {
         let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![head_on_light()], 32);
-        s.camera = Camera::look_at(
+        s.camera = looking_at_origin(
             DVec3::new(0.0, 0.0, 10.0 * r),
-            DVec3::ZERO,
-            DVec3::Y,
             Projection::Orthographic { view_height: 2.5 * r },
-        )
-        .unwrap();
+        );
         assert!(!fast::supports(&s), "radius {r}");
         let exact = encode(&render_linear(&s, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
         assert_eq!(render(&s).unwrap().data(), exact.data());
