@@ -21,7 +21,8 @@
 use crate::camera::Projection;
 use crate::color::{Encoding, encode_rgb};
 use crate::error::Result;
-use crate::lighting::{Lighting, Rgb, SpecularModel, shade};
+use crate::lighting::{Rgb, SpecularModel, shade};
+pub use crate::metrics::{Error8, error8};
 use crate::render::coverage::disc_rect_area;
 use crate::render::fast::{self, EncodeMethod, FastOptions, PowMethod};
 use crate::render::{Layer, LinearImage, encode, render, render_linear};
@@ -72,17 +73,6 @@ impl BenchOptions {
     }
 }
 
-/// Error of an image against another, in 8-bit levels.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Error8 {
-    /// Largest channel difference.
-    pub max: u8,
-    /// RMS over all channels.
-    pub rms: f64,
-    /// Share of pixels with any channel different.
-    pub differing: f64,
-}
-
 /// One line of the table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -98,30 +88,15 @@ pub struct Row {
     pub numeric: Option<Error8>,
 }
 
-/// Compares two RGBA8 buffers, optionally only where `mask` is true.
+/// The machine in one line: the CPU's model name (from `/proc/cpuinfo`, where there is
+/// one) and the threads the renderer uses.
 #[must_use]
-pub fn error8(a: &[u8], b: &[u8], mask: Option<&[bool]>) -> Error8 {
-    let (mut max, mut sum, mut n, mut differing, mut pixels) = (0u8, 0.0f64, 0usize, 0usize, 0usize);
-    for (k, (pa, pb)) in a.chunks_exact(4).zip(b.chunks_exact(4)).enumerate() {
-        if mask.is_some_and(|m| !m[k]) {
-            continue;
-        }
-        pixels += 1;
-        let mut any = false;
-        for c in 0..3 {
-            let d = pa[c].abs_diff(pb[c]);
-            max = max.max(d);
-            sum += f64::from(d) * f64::from(d);
-            n += 1;
-            any |= d != 0;
-        }
-        differing += usize::from(any);
-    }
-    Error8 {
-        max,
-        rms: if n == 0 { 0.0 } else { (sum / n as f64).sqrt() },
-        differing: if pixels == 0 { 0.0 } else { differing as f64 / pixels as f64 },
-    }
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo").ok().and_then(|c| {
+        let line = c.lines().find(|l| l.starts_with("model name"))?;
+        Some(line.split(':').nth(1)?.trim().to_owned())
+    });
+    format!("{}, {} threads", cpu.as_deref().unwrap_or("unknown CPU"), rayon::current_num_threads())
 }
 
 /// The benchmark sphere scene at `size`², 1 sample.
@@ -174,7 +149,7 @@ pub fn reference(scene: &Scene, n: u32) -> LinearImage {
     let (sphere, object) = spheres[0];
     let cam = scene.camera;
     let (cx, cy, r) = disc_in_pixels(scene, &sphere).expect("orthographic only");
-    let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+    let lighting = scene.lighting();
     let aspect = f64::from(w) / f64::from(h);
     let rows: Vec<Vec<Rgb>> = (0..h)
         .into_par_iter()
@@ -513,7 +488,7 @@ pub fn table(rows: &[Row]) -> String {
 /// [`crate::Error::TooLarge`] never in practice (a fixed 1100 × 720 canvas).
 pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
-    use crate::figures::common::{SERIES, legend_strip};
+    use crate::draw::{SERIES, legend_strip, rgb};
     let (w, h) = (1100.0, 720.0);
     let mut c = Canvas::new(w, h, 1.0, Color::WHITE).expect("fixed size");
     c.text(Point::from_xy(w / 2.0, 22.0), title, &TextStyle::new(15.0), Anchor::CENTER);
@@ -583,7 +558,8 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
         plot.points(&mut c, &pts, &Marker::circle(7.0, colour), &[]);
         legend.push(((*group).to_owned(), Stroke::new(6.0, colour)));
     }
-    legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend);
+    let style = TextStyle::new(14.0).with_color(rgb(34, 34, 34));
+    legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend, &style);
     Ok(c.into_pixmap())
 }
 
@@ -623,17 +599,6 @@ mod tests {
         let b = merge_labels("analytic gradient", "central differences, step 1e-5");
         assert_eq!(b, "analytic gradient / central differences, step 1e-5");
         assert_eq!(merge_labels(&b, "central differences, step 1e-9"), format!("{b}, 1e-9"));
-    }
-
-    #[test]
-    fn error8_counts_levels_and_pixels() {
-        let a = [10u8, 20, 30, 255, 0, 0, 0, 255];
-        let b = [12u8, 20, 30, 255, 0, 0, 0, 255];
-        let e = error8(&a, &b, None);
-        assert_eq!(e.max, 2);
-        assert!((e.rms - (4.0f64 / 6.0).sqrt()).abs() < 1e-12);
-        assert!((e.differing - 0.5).abs() < 1e-12);
-        assert_eq!(error8(&a, &b, Some(&[false, true])).max, 0);
     }
 
     #[test]

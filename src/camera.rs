@@ -23,6 +23,18 @@ pub enum Projection {
     },
 }
 
+impl Projection {
+    /// The image plane's height: the view height (orthographic), or 2·tan(fov_y/2), its
+    /// height at unit distance from the eye (perspective).
+    #[must_use]
+    pub fn plane_height(&self) -> f64 {
+        match *self {
+            Projection::Orthographic { view_height } => view_height,
+            Projection::Perspective { fov_y } => 2.0 * (0.5 * fov_y).tan(),
+        }
+    }
+}
+
 /// A right-handed camera frame: `right` × `up` = −`forward`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
@@ -52,13 +64,13 @@ impl Camera {
     /// The ray through image-plane point (u, v) ∈ [−½, ½]², for an image of `aspect` = W/H.
     #[must_use]
     pub fn ray(&self, u: f64, v: f64, aspect: f64) -> Ray {
+        let h = self.projection.plane_height();
         match self.projection {
-            Projection::Orthographic { view_height } => Ray {
-                origin: self.eye + (u * aspect * view_height) * self.right + (v * view_height) * self.up,
+            Projection::Orthographic { .. } => Ray {
+                origin: self.eye + (u * aspect * h) * self.right + (v * h) * self.up,
                 dir: self.forward,
             },
-            Projection::Perspective { fov_y } => {
-                let h = 2.0 * (0.5 * fov_y).tan();
+            Projection::Perspective { .. } => {
                 let d = self.forward + (u * aspect * h) * self.right + (v * h) * self.up;
                 Ray { origin: self.eye, dir: d.normalize() }
             }
@@ -82,13 +94,13 @@ impl Camera {
         let aspect = width / height;
         let rel = p - self.eye;
         let (x, y, z) = (rel.dot(self.right), rel.dot(self.up), rel.dot(self.forward));
+        let h = self.projection.plane_height();
         let (u, v) = match self.projection {
-            Projection::Orthographic { view_height } => (x / (aspect * view_height), y / view_height),
-            Projection::Perspective { fov_y } => {
+            Projection::Orthographic { .. } => (x / (aspect * h), y / h),
+            Projection::Perspective { .. } => {
                 if z <= 0.0 {
                     return None;
                 }
-                let h = 2.0 * (0.5 * fov_y).tan();
                 (x / (z * aspect * h), y / (z * h))
             }
         };

@@ -30,6 +30,8 @@
 //! - [`draw`]: text, shapes, plots and layout on tiny-skia.
 //! - [`figures`]: the lecture's figures and their registry.
 //! - [`output`]: PNG encoding and atomic writes.
+//! - [`metrics`]: image error in 8-bit levels, peak memory.
+//! - [`limits`]: every budget and the f32-safe range of values.
 
 pub mod bench;
 pub mod camera;
@@ -39,6 +41,7 @@ pub mod error;
 pub mod figures;
 pub mod lighting;
 pub mod limits;
+pub mod metrics;
 pub mod output;
 pub mod render;
 pub mod scene;

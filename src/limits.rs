@@ -31,3 +31,30 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 pub const MIN_POSITIVE: f64 = 1e-9;
 /// Largest scene file read, in bytes.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// Refuses an image whose pixels or samples are over the budget: sides in
+/// 1..=[`MAX_SIDE`], at most [`MAX_PIXELS`] pixels, n in 1..=[`MAX_SAMPLES`] and at most
+/// [`MAX_SAMPLE_WORK`] samples in all.
+///
+/// # Errors
+/// Which limit is exceeded, with the numbers.
+pub fn check_budget(width: u64, height: u64, samples: u64) -> Result<(), String> {
+    let pixels = width.saturating_mul(height);
+    let work = pixels.saturating_mul(samples.saturating_mul(samples));
+    let side = u64::from(MAX_SIDE);
+    if width == 0 || height == 0 {
+        Err(format!("{width}×{height} pixels: a side is 0"))
+    } else if width > side || height > side {
+        Err(format!("{width}×{height} pixels: a side is over the limit of {side}"))
+    } else if pixels > MAX_PIXELS {
+        Err(format!("{width}×{height} = {pixels} pixels is over the budget of {MAX_PIXELS} pixels"))
+    } else if samples == 0 || samples > u64::from(MAX_SAMPLES) {
+        Err(format!("{samples}×{samples} samples per pixel: n must be in 1..={MAX_SAMPLES}"))
+    } else if work > MAX_SAMPLE_WORK {
+        Err(format!(
+            "{width}×{height} pixels × {samples}×{samples} samples = {work} samples is over the budget of {MAX_SAMPLE_WORK} samples"
+        ))
+    } else {
+        Ok(())
+    }
+}

@@ -1,15 +1,11 @@
 //! The `phongfig` command line: parse, call the library, print `error: …`, exit non-zero.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use phongfig::bench;
 use phongfig::figures::{self, Lang};
-use phongfig::lighting::{SpecularModel, Term};
-use phongfig::render::{Layer, render_layers};
-use phongfig::scene::Antialias;
-use phongfig::scene::file::check_budget;
-use phongfig::{Error, Scene, limits, output};
-use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use phongfig::lighting::SpecularModel;
+use phongfig::render::{layer_plan, render_layers};
+use phongfig::{Error, Scene, bench, limits, metrics, output};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -55,7 +51,8 @@ struct BenchArgs {
     /// committed plot].
     #[arg(long)]
     plot: Option<PathBuf>,
-    /// Runs of `phongfig figures` to time (the median is reported; 0 skips it).
+    /// Runs of building every figure to time, in this process (the median is reported; 0
+    /// skips it).
     #[arg(long, default_value_t = 7)]
     figure_runs: usize,
 }
@@ -153,43 +150,27 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
     image.width = args.width.unwrap_or(image.width);
     image.height = args.height.unwrap_or(image.height);
     image.samples = args.samples.unwrap_or(image.samples);
-    check_budget(
-        "--width/--height/--samples",
-        image.width.into(),
-        image.height.into(),
-        image.samples.into(),
-    )?;
-    if image.antialias == Antialias::Coverage && image.samples > 1 {
-        return Err(Error::Invalid {
-            file: args.scene.display().to_string(),
-            key: "--samples".into(),
-            message: "the scene uses antialias = \"coverage\", which takes one sample per pixel".into(),
-        });
-    }
     if let Some(m) = args.model {
         scene.model = match m {
             ModelArg::Phong => SpecularModel::Phong,
             ModelArg::BlinnPhong => SpecularModel::BlinnPhong,
         };
     }
-    let mut layers = vec![(Layer::Total, args.output.clone())];
-    if args.terms {
-        let emits = scene.objects.iter().any(|o| o.material.k_e != glam::DVec3::ZERO);
-        let mut terms =
-            vec![(Term::Ambient, "ambient"), (Term::Diffuse, "diffuse"), (Term::Specular, "specular")];
-        if emits {
-            terms.insert(0, (Term::Emission, "emission"));
-        }
-        for (term, name) in terms {
-            layers.push((Layer::Term(term), sibling(&args.output, name)));
-        }
-    }
-    let which: Vec<Layer> = layers.iter().map(|(l, _)| *l).collect();
-    let images = render_layers(&scene, &which)?;
+    let source = format!("{} with the command-line options", args.scene.display());
+    scene.check().map_err(|v| v.in_source(&source))?;
+    let layers = layer_plan(&scene, args.terms);
+    let images = render_layers(&scene, &layers)?;
     let files = images
         .iter()
         .zip(&layers)
-        .map(|(img, (_, path))| Ok((path.clone(), output::encode_png(img)?)))
+        .map(|(img, layer)| {
+            let path = if layer.is_total() {
+                args.output.clone()
+            } else {
+                output::sibling(&args.output, layer.name())
+            };
+            Ok((path, output::encode_png(img)?))
+        })
         .collect::<Result<Vec<_>, Error>>()?;
     output::write_atomically(&files)
 }
@@ -207,42 +188,26 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
         }
         return Ok(());
     }
-    let mut chosen: Vec<&figures::Figure> = Vec::new();
-    if args.only.is_empty() {
-        chosen.extend(figures::registry());
-    }
-    for id in &args.only {
-        let f = figures::find(id)?;
-        if !chosen.iter().any(|c| c.id == f.id) {
-            chosen.push(f);
-        }
-    }
-    let langs: &[(Lang, &str)] = match args.lang {
-        LangArg::En => &[(Lang::En, "")],
-        LangArg::Ru => &[(Lang::Ru, "ru")],
-        LangArg::All => &[(Lang::En, ""), (Lang::Ru, "ru")],
+    let langs: &[Lang] = match args.lang {
+        LangArg::En => &[Lang::En],
+        LangArg::Ru => &[Lang::Ru],
+        LangArg::All => &[Lang::En, Lang::Ru],
     };
-    let mut jobs = Vec::new();
-    for &(lang, sub) in langs {
-        let dir = args.out.join(sub);
+    let jobs = figures::jobs(&args.only, langs, &args.out)?;
+    for lang in langs {
+        let dir = args.out.join(lang.folder());
         std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
-        jobs.extend(chosen.iter().map(|f| (*f, lang, dir.join(format!("{}.png", f.id)))));
     }
-    // Each figure is encoded as soon as it is drawn: only PNG bytes are kept, whatever
-    // the scale. Nothing is written until every figure has been built.
-    let encoded = jobs
-        .par_iter()
-        .map(|(f, lang, path)| {
-            let options = figures::Options { lang: *lang, scale: args.scale, caption: args.caption };
-            Ok((path.clone(), output::encode_png(&f.render(&options)?)?))
-        })
-        .collect::<Result<Vec<_>, Error>>()?;
+    let options =
+        figures::Options { scale: args.scale, caption: args.caption, ..figures::Options::default() };
+    let encoded = figures::build(&jobs, &options)?;
     output::write_atomically(&encoded)?;
     for (path, _) in &encoded {
         println!("{}", path.display());
     }
     if args.stats {
-        let peak = peak_memory_kib().map_or("unknown".into(), |k| format!("{:.1} MiB", k as f64 / 1024.0));
+        let peak =
+            metrics::peak_memory_kib().map_or("unknown".into(), |k| format!("{:.1} MiB", k as f64 / 1024.0));
         eprintln!(
             "stats: {} files, wall {:.4} s, peak memory {peak}",
             encoded.len(),
@@ -252,26 +217,11 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// This process's peak resident memory (VmHWM), in KiB, where /proc has it.
-fn peak_memory_kib() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
-}
-
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let options = if args.quick { bench::BenchOptions::quick() } else { bench::BenchOptions::full() };
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|c| {
-            c.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let threads = rayon::current_num_threads();
-    let machine = format!("{cpu}, {threads} threads");
-    let figures = if args.figure_runs > 0 { Some(time_figures(args.figure_runs)?) } else { None };
+    let machine = bench::machine();
+    // Figures first, while the process holds little else, so the peak memory is theirs.
+    let timing = if args.figure_runs > 0 { Some(figures::time_builds(args.figure_runs)?) } else { None };
     let (rows, self_error) = bench::run(&options, |what| eprintln!("bench: {what}"))?;
     println!(
         "Machine: {machine}. Sphere scene {0}×{0}, reference {1}×{1} samples per pixel with exact silhouette coverage.",
@@ -282,10 +232,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         options.reference_samples * 3 / 2
     );
     print!("{}", bench::table(&rows));
-    if let Some((wall, peak)) = figures {
+    if let Some(t) = timing {
+        let peak = t.peak_mib.map_or("unknown".into(), |m| format!("{m:.1} MiB"));
         println!(
-            "\n`phongfig figures` (all figures, English): median wall {wall:.3} s, median peak memory {peak:.1} MiB over {} runs.",
-            args.figure_runs
+            "\nAll figures (English), built and PNG-encoded in this process: median wall {:.3} s, peak memory {peak}, over {} runs.",
+            t.wall, args.figure_runs
         );
     }
     let title = format!("Speed against error — {machine}{}", if args.quick { " (quick)" } else { "" });
@@ -303,48 +254,4 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     output::save_png(&plot, &path)?;
     eprintln!("bench: plot written to {}", path.display());
     Ok(())
-}
-
-/// Median wall time (s) and peak memory (MiB) of `phongfig figures` in fresh processes.
-fn time_figures(runs: usize) -> Result<(f64, f64), Error> {
-    let exe = std::env::current_exe().map_err(|source| Error::Io { path: "phongfig".into(), source })?;
-    let dir = std::env::temp_dir().join(format!("phongfig-bench-{}", std::process::id()));
-    let (mut walls, mut peaks) = (Vec::new(), Vec::new());
-    for _ in 0..runs {
-        eprintln!("bench: phongfig figures");
-        let t = std::time::Instant::now();
-        let out = std::process::Command::new(&exe)
-            .args(["figures", "--stats", "--out"])
-            .arg(&dir)
-            .output()
-            .map_err(|source| Error::Io { path: exe.clone(), source })?;
-        walls.push(t.elapsed().as_secs_f64());
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        if !out.status.success() {
-            let _ = std::fs::remove_dir_all(&dir);
-            return Err(Error::Io {
-                path: exe.clone(),
-                source: std::io::Error::other(format!("phongfig figures failed: {stderr}")),
-            });
-        }
-        let peak = stderr
-            .split("peak memory ")
-            .nth(1)
-            .and_then(|s| s.split(' ').next())
-            .and_then(|s| s.parse::<f64>().ok());
-        peaks.push(peak.unwrap_or(f64::NAN));
-    }
-    let _ = std::fs::remove_dir_all(&dir);
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    Ok((median(walls), median(peaks)))
-}
-
-/// OUT.png → OUT.<name>.png.
-fn sibling(out: &Path, name: &str) -> PathBuf {
-    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let ext = out.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
-    out.with_file_name(format!("{stem}.{name}.{ext}"))
 }

@@ -102,6 +102,19 @@ fn remove_all(paths: &[PathBuf]) {
     }
 }
 
+/// `OUT.png` → `OUT.<name>.png`: where a layer or variant of `out` is written. Built from
+/// the file name's own bytes, so names that are not UTF-8 keep them; a name without an
+/// extension gets `.png`.
+#[must_use]
+pub fn sibling(out: &Path, name: &str) -> PathBuf {
+    let mut file = out.file_stem().map(std::ffi::OsStr::to_owned).unwrap_or_default();
+    file.push(".");
+    file.push(name);
+    file.push(".");
+    file.push(out.extension().unwrap_or("png".as_ref()));
+    out.with_file_name(file)
+}
+
 /// Encodes `pixmap` and writes it atomically to `path`.
 ///
 /// # Errors

@@ -15,7 +15,7 @@ use tiny_skia::{
 };
 
 use super::geom::Rect;
-use super::shapes::Stroke;
+use super::style::Stroke;
 
 /// One recorded drawing operation, in logical units.
 #[derive(Clone, Debug, PartialEq)]

@@ -6,7 +6,8 @@
 use tiny_skia::{Color, Path, PathBuilder, Point, Transform};
 
 use super::canvas::Canvas;
-use super::shapes::{Stroke, push_arc};
+use super::shapes::push_arc;
+use super::style::Stroke;
 
 fn outline() -> Color {
     Color::from_rgba8(60, 60, 60, 255)

@@ -17,7 +17,7 @@ use super::canvas::Canvas;
 use super::frame::{Frame, Scale};
 use super::geom::Rect;
 use super::sample::{clip, sample};
-use super::shapes::Stroke;
+use super::style::Stroke;
 use super::text::{Anchor, TextMetrics, TextStyle, anchored_box, measure};
 
 /// Colours, sizes and strokes of a plot's furniture.

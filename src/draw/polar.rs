@@ -14,7 +14,8 @@ use tiny_skia::{Color, PathBuilder, Point};
 use super::canvas::Canvas;
 use super::geom::{Rect, dir};
 use super::sample::{clip, sample};
-use super::shapes::{Stroke, push_arc};
+use super::shapes::push_arc;
+use super::style::Stroke;
 use super::text::{Anchor, TextStyle, measure, place_outside};
 use super::ticks::{format_tick, nice_ticks};
 

@@ -12,63 +12,12 @@
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
-use tiny_skia::{Color, LineCap, LineJoin, Path, PathBuilder, Point, StrokeDash, Transform};
+use tiny_skia::{Color, Path, PathBuilder, Point, Transform};
 
 use super::canvas::{Canvas, Drawn};
 use super::geom::{Rect, dir};
+use super::style::Stroke;
 use super::text::{Anchor, TextStyle, measure, place_outside};
-
-/// A dash pattern: `on` units drawn, `off` units skipped, repeating.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dash {
-    /// Length of each dash.
-    pub on: f32,
-    /// Length of each gap.
-    pub off: f32,
-}
-
-/// How a line is stroked: logical width, colour and an optional dash pattern.
-///
-/// Lines have butt caps and round joins.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stroke {
-    /// Line width in logical units; non-positive or non-finite widths draw nothing.
-    pub width: f32,
-    /// Colour (straight alpha).
-    pub color: Color,
-    /// `None` for a solid line.
-    pub dash: Option<Dash>,
-}
-
-impl Stroke {
-    /// A solid stroke.
-    #[must_use]
-    pub const fn new(width: f32, color: Color) -> Stroke {
-        Stroke { width, color, dash: None }
-    }
-
-    /// The same stroke dashed with `on`/`off` lengths in logical units.
-    #[must_use]
-    pub const fn dashed(self, on: f32, off: f32) -> Stroke {
-        Stroke { dash: Some(Dash { on, off }), ..self }
-    }
-
-    /// The tiny-skia stroke, `None` when the width is unusable. An invalid dash pattern
-    /// (negative or all-zero lengths) falls back to a solid line.
-    pub(crate) fn to_skia(self) -> Option<tiny_skia::Stroke> {
-        if !(self.width.is_finite() && self.width > 0.0) {
-            return None;
-        }
-        let dash = self.dash.and_then(|d| StrokeDash::new(vec![d.on, d.off], 0.0));
-        Some(tiny_skia::Stroke {
-            width: self.width,
-            line_cap: LineCap::Butt,
-            line_join: LineJoin::Round,
-            dash,
-            ..tiny_skia::Stroke::default()
-        })
-    }
-}
 
 /// How an arrow is drawn: the shaft stroke and the filled triangular head.
 #[derive(Clone, Copy, Debug, PartialEq)]

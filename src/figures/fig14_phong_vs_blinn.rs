@@ -11,12 +11,12 @@
 
 use super::common::{self, COLOR_L, Projector, canvas, floor_camera, label_style, note_style, title_style};
 use super::{Figure, Options, Tr, tr};
-use crate::bench::error8;
 use crate::camera::{Camera, Projection};
 use crate::color::encode_rgb;
 use crate::draw::{Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, measure};
 use crate::error::Result;
 use crate::lighting::{Attenuation, Emitter, Light, Material, Rgb, SpecularModel};
+use crate::metrics::error8;
 use crate::render::render;
 use crate::scene::{Antialias, ImageSettings, Object, Scene, Shading};
 use crate::surface::{HeightKind, Heightfield, Surface};

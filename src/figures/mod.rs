@@ -24,6 +24,8 @@ mod fig14_phong_vs_blinn;
 
 use crate::draw::{Canvas, Pixmap};
 use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
 
 /// Language of a figure's text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -33,6 +35,18 @@ pub enum Lang {
     En,
     /// Russian, the lecture's language.
     Ru,
+}
+
+impl Lang {
+    /// The subfolder of the output folder a language's figures go to: none for English,
+    /// `ru/` for Russian.
+    #[must_use]
+    pub fn folder(self) -> &'static str {
+        match self {
+            Lang::En => "",
+            Lang::Ru => "ru",
+        }
+    }
 }
 
 /// A string in both languages.
@@ -133,4 +147,95 @@ pub fn registry() -> &'static [Figure] {
 /// [`Error::UnknownFigure`] for an id the registry does not have.
 pub fn find(id: &str) -> Result<&'static Figure> {
     REGISTRY.iter().find(|f| f.id == id).ok_or_else(|| Error::UnknownFigure(id.to_owned()))
+}
+
+/// One figure to make: which, in which language, and the file it goes to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    /// The figure.
+    pub figure: &'static Figure,
+    /// Its language.
+    pub lang: Lang,
+    /// `out/ID.png`, or `out/ru/ID.png` for Russian.
+    pub path: PathBuf,
+}
+
+impl std::fmt::Debug for Figure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.id)
+    }
+}
+
+impl PartialEq for Figure {
+    fn eq(&self, other: &Figure) -> bool {
+        self.id == other.id
+    }
+}
+
+/// The figures `only` names (every figure when it is empty; each once, in the order
+/// given), in each of `langs`, with their files under `out`.
+///
+/// # Errors
+/// [`Error::UnknownFigure`] for an id the registry does not have.
+pub fn jobs(only: &[String], langs: &[Lang], out: &Path) -> Result<Vec<Job>> {
+    let mut chosen: Vec<&'static Figure> =
+        if only.is_empty() { REGISTRY.iter().collect() } else { Vec::new() };
+    for id in only {
+        let f = find(id)?;
+        if !chosen.iter().any(|c| c.id == f.id) {
+            chosen.push(f);
+        }
+    }
+    let job = |lang: Lang, figure: &'static Figure| Job {
+        figure,
+        lang,
+        path: out.join(lang.folder()).join(format!("{}.png", figure.id)),
+    };
+    Ok(langs.iter().flat_map(|&lang| chosen.iter().map(move |&f| job(lang, f))).collect())
+}
+
+/// Builds every job's figure and PNG-encodes it as soon as it is drawn, in parallel, so
+/// only PNG bytes are kept whatever the scale; nothing is written. `options.lang` is
+/// replaced by each job's language.
+///
+/// # Errors
+/// The first figure that fails to build (the pixel budget at huge scales).
+pub fn build(jobs: &[Job], options: &Options) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+    jobs.par_iter()
+        .map(|job| {
+            let image = job.figure.render(&Options { lang: job.lang, ..*options })?;
+            Ok((job.path.clone(), crate::output::encode_png(&image)?))
+        })
+        .collect()
+}
+
+/// How long [`build`] takes for every English figure and the memory it peaks at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    /// Median wall time, seconds.
+    pub wall: f64,
+    /// Largest peak resident memory of the process during a run, MiB (`None` where it
+    /// cannot be read).
+    pub peak_mib: Option<f64>,
+}
+
+/// Times [`build`] of every English figure `runs` times in this process (each figure
+/// built and PNG-encoded, not written), resetting the process's peak memory before each
+/// run.
+///
+/// # Errors
+/// As [`build`].
+pub fn time_builds(runs: usize) -> Result<Timing> {
+    let jobs = jobs(&[], &[Lang::En], Path::new(""))?;
+    let (mut walls, mut peak) = (Vec::with_capacity(runs), None::<u64>);
+    for _ in 0..runs.max(1) {
+        let reset = crate::metrics::reset_peak_memory();
+        let start = std::time::Instant::now();
+        std::hint::black_box(build(&jobs, &Options::default())?);
+        walls.push(start.elapsed().as_secs_f64());
+        let now = crate::metrics::peak_memory_kib().filter(|_| reset);
+        peak = peak.max(now);
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok(Timing { wall: walls[walls.len() / 2], peak_mib: peak.map(|k| k as f64 / 1024.0) })
 }

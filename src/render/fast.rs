@@ -62,40 +62,16 @@ impl Default for FastOptions {
     }
 }
 
-/// Whether the fast path can render `scene`: every object an analytic sphere, and every
-/// value within the range where f32 stays exact enough (what the scene validator's limits
-/// guarantee; scenes built in code outside it take the f64 path).
+/// Whether the fast path renders `scene`: every object an analytic sphere. Values need no
+/// check here: [`Scene::validate`], which every render runs first, keeps them within the
+/// f32-safe range of [`crate::limits`].
 #[must_use]
 pub fn supports(scene: &Scene) -> bool {
-    let (lo, hi) = (1e-12, 1e12);
-    let small = |v: DVec3| v.is_finite() && v.abs().max_element() <= hi;
-    let lights_ok = scene.lights.iter().all(|l| {
-        small(l.intensity)
-            && match l.emitter {
-                Emitter::Directional { .. } => true,
-                Emitter::Point { position, attenuation } | Emitter::Spot { position, attenuation, .. } => {
-                    small(position - scene.camera.eye)
-                        && attenuation.a0 >= lo
-                        && attenuation.a1.abs() <= hi
-                        && attenuation.a2.abs() <= hi
-                }
-            }
-    });
-    let spheres_ok = scene.objects.iter().all(|o| match o.surface {
-        Surface::Sphere(s) => {
-            let m = &o.material;
-            (lo..=hi).contains(&s.radius)
-                && small(s.center - scene.camera.eye)
-                && [m.k_e, m.k_a, m.k_d, m.k_s].into_iter().all(small)
-                && m.alpha <= hi
-        }
-        _ => false,
-    });
-    spheres_ok && lights_ok && small(scene.background) && small(scene.ambient)
+    scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)))
 }
 
 /// Renders a scene of analytic spheres into RGBA8 bytes (opaque, row-major).
-/// Precondition: [`supports`] is true and the pixel budget was checked.
+/// Precondition: [`supports`] is true and the scene passed [`Scene::validate`].
 #[must_use]
 pub fn render_rgba(scene: &Scene, options: FastOptions) -> Vec<u8> {
     let plan = Plan::new(scene, options);
@@ -169,10 +145,7 @@ impl<'a> Plan<'a> {
     fn new(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
         let camera = scene.camera;
         let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
-        let plane_h = match camera.projection {
-            Projection::Orthographic { view_height } => view_height,
-            Projection::Perspective { fov_y } => 2.0 * (0.5 * fov_y).tan(),
-        };
+        let plane_h = camera.projection.plane_height();
         let step = [plane_h * (w / h) / w, plane_h / h];
         let frame = |v: DVec3| DVec3::new(v.dot(camera.right), v.dot(camera.up), -v.dot(camera.forward));
         let half_diag = 0.5 * step[0].hypot(step[1]) * 1.0001;
@@ -416,8 +389,7 @@ impl<'a> Plan<'a> {
         // Pixel rectangle on the image plane (y up).
         let x0 = (f64::from(i) - 0.5 * w) * sx;
         let y1 = (0.5 * h - f64::from(j)) * sy;
-        let lighting =
-            Lighting { I_a: self.scene.ambient, lights: &self.scene.lights, model: self.scene.model };
+        let lighting = self.scene.lighting();
         let mut layers: Vec<(f64, f64, DVec3)> = Vec::new();
         for s in &self.spheres {
             let (cx, cy, r) = (s.c.x / sx, s.c.y / sy, s.radius / sx);

@@ -14,7 +14,6 @@ use crate::camera::sample_uv;
 use crate::color::{Encoding, encode_rgb};
 use crate::error::Result;
 use crate::lighting::{Lighting, Rgb, Term, Terms, shade};
-use crate::scene::file::check_budget;
 use crate::scene::{Antialias, Object, Scene, Shading};
 use crate::surface::{Hit, PolySphere, Ray, Surface};
 use rayon::prelude::*;
@@ -30,12 +29,45 @@ pub enum Layer {
 }
 
 impl Layer {
+    /// What a file of the layer is called beside the total: `ambient`, `diffuse`, … (and
+    /// `total` for the total).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Layer::Total => "total",
+            Layer::Term(Term::Emission) => "emission",
+            Layer::Term(Term::Ambient) => "ambient",
+            Layer::Term(Term::Diffuse) => "diffuse",
+            Layer::Term(Term::Specular) => "specular",
+        }
+    }
+
+    /// True for [`Layer::Total`].
+    #[must_use]
+    pub fn is_total(self) -> bool {
+        self == Layer::Total
+    }
+
     fn of(self, terms: &Terms) -> Rgb {
         match self {
             Layer::Total => terms.total(),
             Layer::Term(t) => terms.get(t),
         }
     }
+}
+
+/// The layers `phongfig render --terms` writes: the total, then emission when a material
+/// emits, ambient, diffuse and specular; only the total without `terms`.
+#[must_use]
+pub fn layer_plan(scene: &Scene, terms: bool) -> Vec<Layer> {
+    let mut layers = vec![Layer::Total];
+    if terms {
+        if scene.objects.iter().any(|o| o.material.k_e != Rgb::ZERO) {
+            layers.push(Layer::Term(Term::Emission));
+        }
+        layers.extend([Term::Ambient, Term::Diffuse, Term::Specular].map(Layer::Term));
+    }
+    layers
 }
 
 /// Linear RGB, row-major, before clamping: the renderer's exact output.
@@ -53,9 +85,7 @@ pub struct LinearImage {
 /// is an analytic sphere, else through the f64 path of this module.
 ///
 /// # Errors
-/// [`crate::Error::TooLarge`] when the image settings are over the pixel budget, and
-/// [`crate::Error::Invalid`] for coverage antialiasing on a scene that is not made of
-/// analytic spheres seen orthographically at one sample per pixel.
+/// [`crate::Error::Invalid`] for a scene that breaks a rule of [`Scene::validate`].
 pub fn render(scene: &Scene) -> Result<Pixmap> {
     Ok(render_layers(scene, &[Layer::Total])?.remove(0))
 }
@@ -70,7 +100,7 @@ pub fn render(scene: &Scene) -> Result<Pixmap> {
 /// # Errors
 /// As [`render`].
 pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
-    check(scene)?;
+    scene.validate()?;
     let s = scene.image;
     if fast::supports(scene) {
         let fast = |layer| fast::render_rgba(&scene_for_layer(scene, layer), fast::FastOptions::default());
@@ -85,24 +115,6 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
         }
     });
     Ok(data.into_iter().map(|d| pixmap(d, s.width, s.height)).collect())
-}
-
-/// Refuses what the renderer cannot do: sizes over the budget, and coverage antialiasing
-/// anywhere but on analytic spheres, orthographically, at one sample.
-fn check(scene: &Scene) -> Result<()> {
-    let s = scene.image;
-    check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
-    let orthographic = matches!(scene.camera.projection, crate::camera::Projection::Orthographic { .. });
-    if s.antialias == Antialias::Coverage && !(fast::supports(scene) && orthographic && s.samples == 1) {
-        return Err(crate::Error::Invalid {
-            file: "scene".into(),
-            key: "image.antialias".into(),
-            message:
-                "\"coverage\" needs analytic spheres only, an orthographic camera and 1 sample per pixel"
-                    .into(),
-        });
-    }
-    Ok(())
 }
 
 /// Fills `layers` buffers of `width × height × unit` elements, rows in parallel: `fill(j,
@@ -150,12 +162,12 @@ fn pixmap(data: Vec<u8>, width: u32, height: u32) -> Pixmap {
 /// # Errors
 /// As [`render`]; coverage antialiasing exists only on the fast path.
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
-    check(scene)?;
+    scene.validate()?;
     if scene.image.antialias == Antialias::Coverage {
         return Err(crate::Error::Invalid {
             file: "scene".into(),
             key: "image.antialias".into(),
-            message: "\"coverage\" is for analytic spheres on the fast path".into(),
+            message: "render_linear samples regularly; \"coverage\" exists only in render".into(),
         });
     }
     let prepared = Prepared::new(scene);
@@ -191,7 +203,7 @@ struct Prepared<'a> {
 
 impl<'a> Prepared<'a> {
     fn new(scene: &'a Scene) -> Prepared<'a> {
-        let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+        let lighting = scene.lighting();
         let mut p = Prepared { scene, lighting, precomputed: Vec::new() };
         p.precomputed = scene.objects.iter().map(|o| p.precompute(o)).collect();
         p

@@ -219,8 +219,9 @@ fn spheres_of_radius_1e_minus_6_and_1e6_look_alike() {
 
 #[test]
 fn hostile_values_give_no_nan_born_pixels() {
-    // Shininess 0 and 1e6, a light on the surface, one inside, a spot near 180°, a
-    // thousand bright lights: every pixel finite, clamped, never wrapped to dark.
+    // Shininess 0 and 1e6, a light on the surface, one inside, a spot near 180°, and as
+    // many lights as a scene may have, each a million times too bright: every pixel
+    // finite, clamped, never wrapped to dark.
     let shiny = Material { k_d: Rgb::splat(0.5), k_s: Rgb::ONE, alpha: 1e6, ..Material::default() };
     let matte = Material { k_s: Rgb::ONE, alpha: 0.0, ..Material::default() };
     let mut lights = vec![
@@ -247,7 +248,8 @@ fn hostile_values_give_no_nan_born_pixels() {
             },
         },
     ];
-    lights.extend((0..1000).map(|_| head_on_light()));
+    let bright = Light { intensity: Rgb::splat(1e6), ..head_on_light() };
+    lights.resize(crate::limits::MAX_LIGHTS, bright);
     let objects = vec![
         sphere_object(DVec3::new(-0.6, 0.0, 0.0), 0.5, shiny),
         sphere_object(DVec3::new(0.6, 0.0, 0.0), 0.5, matte),
@@ -438,19 +440,19 @@ fn coverage_orders_overlapping_spheres_by_depth_at_the_pixel() {
 }
 
 #[test]
-fn scenes_beyond_f32_take_the_f64_path() {
+fn scenes_beyond_the_f32_safe_range_are_refused_like_files() {
     let m = Material { k_d: Rgb::splat(0.6), ..Material::default() };
-    for r in [1e-25, 1e30] {
+    for (r, key) in [(1e-25, "sphere[0].radius"), (1e30, "sphere[0].center"), (1e30, "sphere[0].radius")] {
         let mut s = scene_with(vec![sphere_object(DVec3::ZERO, r, m)], vec![head_on_light()], 32);
-        s.camera = looking_at_origin(
-            DVec3::new(0.0, 0.0, 10.0 * r),
-            Projection::Orthographic { view_height: 2.5 * r },
-        );
-        assert!(!fast::supports(&s), "radius {r}");
-        let exact = encode(&render_linear(&s, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
-        assert_eq!(render(&s).unwrap().data(), exact.data());
+        s.camera =
+            looking_at_origin(DVec3::new(0.0, 0.0, 10.0), Projection::Orthographic { view_height: 2.5 });
+        if key.ends_with("center") {
+            s.objects[0].surface = Surface::Sphere(Sphere { center: DVec3::splat(r), radius: 1.0 });
+        }
+        let err = render(&s).unwrap_err().to_string();
+        assert!(err.starts_with("scene: ") && err.contains(key), "{err}");
     }
     let mut bright = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![head_on_light()], 16);
     bright.background = Rgb::splat(1e39);
-    assert!(!fast::supports(&bright));
+    assert!(render(&bright).unwrap_err().to_string().contains("background[0]"));
 }

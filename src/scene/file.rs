@@ -6,7 +6,7 @@
 //! Errors name the file, the key path (`light[2].direction`) and, for TOML and type errors,
 //! the line and column.
 
-use super::{Antialias, ImageSettings, Object, Scene, Shading, default_camera};
+use super::{Antialias, ImageSettings, Object, Scene, Shading, default_camera, rules};
 use crate::camera::{Camera, Projection};
 use crate::color::Encoding;
 use crate::error::{Error, Result};
@@ -290,7 +290,9 @@ impl<'de> Visitor<'de> for ColourVisitor {
 }
 
 // ---------------------------------------------------------------------------------------
-// Validation into domain types.
+// From the mirror to domain types. What is the file's own (defaults, keys a kind does not
+// use, required keys, degrees, directions normalised, heightmaps read) is done here; every
+// rule about the values is one of `super::rules`, applied to each part as it is built.
 
 struct Validator<'a> {
     file: &'a str,
@@ -306,40 +308,16 @@ impl Validator<'_> {
         Error::Invalid { file: self.file.into(), key: key.into(), message: message.into() }
     }
 
+    /// A broken rule as an error of this file.
+    fn rule(&self, r: rules::Rule) -> Result<()> {
+        r.map_err(|v| v.in_source(self.file))
+    }
+
     fn scene(&self, f: SceneFile) -> Result<Scene> {
-        if f.light.len() > limits::MAX_LIGHTS {
-            return Err(self.invalid(
-                "light",
-                format!("{} lights is over the limit of {}", f.light.len(), limits::MAX_LIGHTS),
-            ));
-        }
         let objects = f.sphere.len() + f.heightfield.len();
-        if objects > limits::MAX_OBJECTS {
-            return Err(self.invalid(
-                "sphere",
-                format!("{objects} objects is over the limit of {}", limits::MAX_OBJECTS),
-            ));
-        }
-        let polygons: u64 = f
-            .sphere
-            .iter()
-            .filter_map(|s| s.tessellation.as_ref())
-            .map(|t| u64::from(t.segments) * u64::from(t.rings))
-            .sum();
-        if polygons > limits::MAX_POLYGONS {
-            return Err(self.invalid(
-                "sphere",
-                format!(
-                    "the tessellations have {polygons} polygons in all, over the limit of {}",
-                    limits::MAX_POLYGONS
-                ),
-            ));
-        }
-        let image = self.image(f.image)?;
-        let camera = match f.camera {
-            Some(c) => self.camera(c)?,
-            None => default_camera(),
-        };
+        let tessellations = f.sphere.iter().filter_map(|s| s.tessellation.as_ref());
+        let polygons = tessellations.map(|t| u64::from(t.segments) * u64::from(t.rings)).sum();
+        self.rule(rules::counts(f.light.len(), objects, polygons))?;
         let mut scene = Scene {
             model: match f.model.unwrap_or(ModelName::BlinnPhong) {
                 ModelName::Phong => SpecularModel::Phong,
@@ -347,8 +325,11 @@ impl Validator<'_> {
             },
             ambient: self.colour("ambient", f.ambient, Rgb::ZERO)?,
             background: self.colour("background", f.background, Rgb::ZERO)?,
-            image,
-            camera,
+            image: self.image(f.image)?,
+            camera: match f.camera {
+                Some(c) => self.camera(c)?,
+                None => default_camera(),
+            },
             objects: Vec::with_capacity(objects),
             lights: Vec::with_capacity(f.light.len()),
         };
@@ -361,83 +342,41 @@ impl Validator<'_> {
         for (i, l) in f.light.into_iter().enumerate() {
             scene.lights.push(self.light(&format!("light[{i}]"), l)?);
         }
-        if scene.image.antialias == Antialias::Coverage {
-            let analytic = scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)));
-            let ortho = matches!(scene.camera.projection, Projection::Orthographic { .. });
-            if !analytic || !ortho {
-                return Err(self.invalid(
-                    "image.antialias",
-                    "\"coverage\" needs an orthographic camera and only analytic spheres (no tessellation, no heightfields)",
-                ));
-            }
-        }
+        self.rule(rules::coverage(&scene))?;
         Ok(scene)
     }
 
     fn image(&self, f: Option<ImageFile>) -> Result<ImageSettings> {
         let d = ImageSettings::default();
         let Some(f) = f else { return Ok(d) };
-        let width = self.side("image.width", f.width.unwrap_or(d.width))?;
-        let height = self.side("image.height", f.height.unwrap_or(d.height))?;
-        let samples = f.samples.unwrap_or(d.samples);
-        if samples == 0 || samples > limits::MAX_SAMPLES {
-            return Err(
-                self.invalid("image.samples", format!("{samples} is not in 1..={}", limits::MAX_SAMPLES))
-            );
-        }
-        check_budget(
-            &format!("{}: image", self.file),
-            u64::from(width),
-            u64::from(height),
-            u64::from(samples),
-        )?;
-        let encoding = match f.encoding.unwrap_or(EncodingName::Srgb) {
-            EncodingName::Srgb => Encoding::Srgb,
-            EncodingName::Linear => Encoding::Linear,
+        let image = ImageSettings {
+            width: f.width.unwrap_or(d.width),
+            height: f.height.unwrap_or(d.height),
+            samples: f.samples.unwrap_or(d.samples),
+            encoding: match f.encoding.unwrap_or(EncodingName::Srgb) {
+                EncodingName::Srgb => Encoding::Srgb,
+                EncodingName::Linear => Encoding::Linear,
+            },
+            antialias: match f.antialias.unwrap_or(AntialiasName::Supersample) {
+                AntialiasName::Supersample => Antialias::Supersample,
+                AntialiasName::Coverage => Antialias::Coverage,
+            },
         };
-        let antialias = match f.antialias.unwrap_or(AntialiasName::Supersample) {
-            AntialiasName::Supersample => Antialias::Supersample,
-            AntialiasName::Coverage if samples > 1 => {
-                return Err(self.invalid(
-                    "image.samples",
-                    "antialias = \"coverage\" takes one sample per pixel inside silhouettes; remove samples",
-                ));
-            }
-            AntialiasName::Coverage => Antialias::Coverage,
-        };
-        Ok(ImageSettings { width, height, samples, encoding, antialias })
-    }
-
-    fn side(&self, key: Key, v: u32) -> Result<u32> {
-        if v == 0 || v > limits::MAX_SIDE {
-            return Err(self.invalid(key, format!("{v} is not in 1..={}", limits::MAX_SIDE)));
-        }
-        Ok(v)
+        self.rule(rules::image(&image))?;
+        Ok(image)
     }
 
     fn camera(&self, f: CameraFile) -> Result<Camera> {
-        let projection_name = f.projection.unwrap_or(ProjectionName::Orthographic);
-        let projection = match projection_name {
+        let projection = match f.projection.unwrap_or(ProjectionName::Orthographic) {
             ProjectionName::Orthographic => {
-                self.unused(
-                    "camera.fov_deg",
-                    f.fov_deg.is_some(),
-                    "an orthographic camera (it uses view_height)",
-                )?;
-                let view_height = self.positive("camera.view_height", f.view_height.unwrap_or(2.5))?;
-                Projection::Orthographic { view_height }
+                let user = "an orthographic camera (it uses view_height)";
+                self.unused("camera.fov_deg", f.fov_deg.is_some(), user)?;
+                Projection::Orthographic { view_height: f.view_height.unwrap_or(2.5) }
             }
             ProjectionName::Perspective => {
-                self.unused(
-                    "camera.view_height",
-                    f.view_height.is_some(),
-                    "a perspective camera (it uses fov_deg)",
-                )?;
-                let fov = self.number("camera.fov_deg", f.fov_deg.unwrap_or(30.0))?;
-                if !(fov > 0.0 && fov < 180.0) {
-                    return Err(self.invalid("camera.fov_deg", format!("{fov} is not in (0, 180)")));
-                }
-                Projection::Perspective { fov_y: fov.to_radians() }
+                let user = "a perspective camera (it uses fov_deg)";
+                self.unused("camera.view_height", f.view_height.is_some(), user)?;
+                Projection::Perspective { fov_y: self.degrees("camera.fov_deg", f.fov_deg.unwrap_or(30.0))? }
             }
         };
         let eye = self.point("camera.eye", f.eye.unwrap_or([0.0, 0.0, 10.0]))?;
@@ -446,14 +385,17 @@ impl Validator<'_> {
         if (target - eye).length() == 0.0 {
             return Err(self.invalid("camera.target", "equals camera.eye: the camera looks nowhere"));
         }
-        Camera::look_at(eye, target, up, projection)
-            .ok_or_else(|| self.invalid("camera.up", "is parallel to the viewing direction (target − eye)"))
+        let camera = Camera::look_at(eye, target, up, projection).ok_or_else(|| {
+            self.invalid("camera.up", "is parallel to the viewing direction (target − eye)")
+        })?;
+        self.rule(rules::camera(&camera))?;
+        Ok(camera)
     }
 
     fn sphere(&self, key: Key, f: SphereFile) -> Result<Object> {
         let center = self.point(&format!("{key}.center"), f.center.unwrap_or([0.0; 3]))?;
-        let radius = self.positive(&format!("{key}.radius"), f.radius.unwrap_or(1.0))?;
-        let sphere = Sphere { center, radius };
+        let sphere = Sphere { center, radius: f.radius.unwrap_or(1.0) };
+        self.rule(rules::sphere(key, &sphere))?;
         let material = self.material(&format!("{key}.material"), f.material)?;
         let (surface, shading) = match f.tessellation {
             None => {
@@ -463,54 +405,39 @@ impl Validator<'_> {
                 (Surface::Sphere(sphere), Shading::Phong)
             }
             Some(t) => {
-                let tkey = format!("{key}.tessellation");
-                let segments =
-                    self.count(&format!("{tkey}.segments"), t.segments, 3, limits::MAX_SEGMENTS)?;
-                let rings = self.count(&format!("{tkey}.rings"), t.rings, 2, limits::MAX_RINGS)?;
+                self.rule(rules::tessellation(key, t.segments.into(), t.rings.into()))?;
                 let shading = match f.shading.unwrap_or(ShadingName::Phong) {
                     ShadingName::Flat => Shading::Flat,
                     ShadingName::Gouraud => Shading::Gouraud,
                     ShadingName::Phong => Shading::Phong,
                 };
-                (Surface::Polygonal(PolySphere::new(sphere, segments as usize, rings as usize)), shading)
+                (Surface::Polygonal(PolySphere::new(sphere, t.segments as usize, t.rings as usize)), shading)
             }
         };
         Ok(Object { surface, material, shading })
     }
 
-    fn count(&self, key: Key, v: u32, lo: u32, hi: u32) -> Result<u32> {
-        if v < lo || v > hi {
-            return Err(self.invalid(key, format!("{v} is not in {lo}..={hi}")));
-        }
-        Ok(v)
-    }
-
     fn material(&self, key: Key, f: Option<MaterialFile>) -> Result<Material> {
         let f = f.unwrap_or_default();
         let d = Material::default();
-        let alpha = self.number(&format!("{key}.shininess"), f.shininess.unwrap_or(d.alpha))?;
-        if alpha < 0.0 {
-            return Err(self.invalid(&format!("{key}.shininess"), format!("{alpha} is negative")));
-        }
-        Ok(Material {
+        let material = Material {
             k_e: self.colour(&format!("{key}.ke"), f.ke, d.k_e)?,
             k_a: self.colour(&format!("{key}.ka"), f.ka, d.k_a)?,
             k_d: self.colour(&format!("{key}.kd"), f.kd, d.k_d)?,
             k_s: self.colour(&format!("{key}.ks"), f.ks, d.k_s)?,
-            alpha,
-        })
+            alpha: f.shininess.unwrap_or(d.alpha),
+        };
+        self.rule(rules::material(key, &material))?;
+        Ok(material)
     }
 
     fn heightfield(&self, key: Key, f: HeightfieldFile) -> Result<Object> {
         let sub = |name: &str| format!("{key}.{name}");
         let (min, max) = match &f.domain {
-            Some(d) => (self.point2(&sub("domain.min"), d.min)?, self.point2(&sub("domain.max"), d.max)?),
+            Some(d) => (DVec2::from_array(d.min), DVec2::from_array(d.max)),
             None => (DVec2::splat(-2.0), DVec2::splat(2.0)),
         };
-        if !(min.x < max.x && min.y < max.y) {
-            return Err(self.invalid(&sub("domain"), "min must be below max on both axes"));
-        }
-        let base = self.number(&sub("base"), f.base.unwrap_or(0.0))?;
+        let base = f.base.unwrap_or(0.0);
         let uses = |name: &str, present: bool, used_by: KindName| {
             self.unused(&sub(name), present && f.kind != used_by, &format!("kind = \"{}\"", kind_str(f.kind)))
         };
@@ -518,6 +445,8 @@ impl Validator<'_> {
         uses("waves", f.waves.is_some(), KindName::Waves)?;
         uses("image", f.image.is_some(), KindName::Image)?;
         uses("height_scale", f.height_scale.is_some(), KindName::Image)?;
+        // The domain and base first: a heightmap is read only for a heightfield that can be.
+        self.rule(rules::heightfield(key, &HeightKind::Plane, base, min, max))?;
         let kind = match f.kind {
             KindName::Plane => HeightKind::Plane,
             KindName::Bumps => HeightKind::Bumps(self.bumps(&sub("bumps"), f.bumps)?),
@@ -526,10 +455,12 @@ impl Validator<'_> {
                 let path = f.image.ok_or_else(|| {
                     self.invalid(&sub("image"), "kind = \"image\" needs image = \"path.png\"")
                 })?;
-                let scale = self.number(&sub("height_scale"), f.height_scale.unwrap_or(1.0))?;
+                let scale = f.height_scale.unwrap_or(1.0);
+                self.rule(rules::number(&sub("height_scale"), scale))?;
                 HeightKind::Image(self.heightmap(&sub("image"), &path, scale)?)
             }
         };
+        self.rule(rules::heightfield(key, &kind, base, min, max))?;
         let material = self.material(&sub("material"), f.material)?;
         Ok(Object {
             surface: Surface::Heightfield(Heightfield::new(kind, base, min, max)),
@@ -540,17 +471,12 @@ impl Validator<'_> {
 
     fn bumps(&self, key: Key, f: Option<Vec<BumpFile>>) -> Result<Vec<Bump>> {
         let list = self.terms_list(key, f, "bumps = [{ center = [0, 0], height = 0.5, width = 0.3 }]")?;
-        list.into_iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let k = format!("{key}[{i}]");
-                Ok(Bump {
-                    center: self.point2(&format!("{k}.center"), b.center.unwrap_or([0.0; 2]))?,
-                    height: self.number(&format!("{k}.height"), b.height)?,
-                    width: self.positive(&format!("{k}.width"), b.width)?,
-                })
-            })
-            .collect()
+        let bump = |b: BumpFile| Bump {
+            center: DVec2::from_array(b.center.unwrap_or([0.0; 2])),
+            height: b.height,
+            width: b.width,
+        };
+        Ok(list.into_iter().map(bump).collect())
     }
 
     fn waves(&self, key: Key, f: Option<Vec<WaveFile>>) -> Result<Vec<Wave>> {
@@ -559,17 +485,14 @@ impl Validator<'_> {
             .enumerate()
             .map(|(i, w)| {
                 let k = format!("{key}[{i}]");
-                let d = w.direction.unwrap_or([1.0, 0.0]);
-                let dk = format!("{k}.direction");
-                let direction = self
-                    .point2(&dk, d)?
-                    .try_normalize()
-                    .ok_or_else(|| self.invalid(&dk, "has zero length"))?;
+                let direction = DVec2::from_array(w.direction.unwrap_or([1.0, 0.0]));
+                let phase = w.phase_deg.unwrap_or(0.0);
+                self.rule(rules::number(&format!("{k}.phase_deg"), phase))?;
                 Ok(Wave {
-                    amplitude: self.number(&format!("{k}.amplitude"), w.amplitude)?,
-                    wavelength: self.positive(&format!("{k}.wavelength"), w.wavelength)?,
-                    direction,
-                    phase: self.number(&format!("{k}.phase_deg"), w.phase_deg.unwrap_or(0.0))?.to_radians(),
+                    amplitude: w.amplitude,
+                    wavelength: w.wavelength,
+                    direction: self.rule_value(rules::normalised2(&format!("{k}.direction"), direction))?,
+                    phase: phase.to_radians(),
                 })
             })
             .collect()
@@ -577,11 +500,7 @@ impl Validator<'_> {
 
     fn terms_list<T>(&self, key: Key, f: Option<Vec<T>>, example: &str) -> Result<Vec<T>> {
         let list = f.ok_or_else(|| self.invalid(key, format!("is missing; e.g. {example}")))?;
-        if list.is_empty() || list.len() > limits::MAX_TERMS {
-            return Err(
-                self.invalid(key, format!("has {} entries, not 1..={}", list.len(), limits::MAX_TERMS))
-            );
-        }
+        self.rule(rules::terms(key, list.len()))?;
         Ok(list)
     }
 
@@ -603,25 +522,9 @@ impl Validator<'_> {
         let bad = |message: String| Error::Image { path: full.clone(), message };
         let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
         let (w, h) = reader.into_dimensions().map_err(|e| bad(e.to_string()))?;
-        if u64::from(w) * u64::from(h) > limits::MAX_HEIGHTMAP_PIXELS || w < 2 || h < 2 {
-            return Err(self.invalid(
-                key,
-                format!(
-                    "heightmap is {w}×{h}; it must be at least 2×2 and at most {} pixels",
-                    limits::MAX_HEIGHTMAP_PIXELS
-                ),
-            ));
-        }
+        self.rule(rules::heightmap_size(key, w.into(), h.into()))?;
         let total = self.heightmap_pixels.get() + u64::from(w) * u64::from(h);
-        if total > limits::MAX_HEIGHTMAP_PIXELS {
-            return Err(self.invalid(
-                key,
-                format!(
-                    "the scene's heightmaps have {total} pixels in all, over the limit of {}",
-                    limits::MAX_HEIGHTMAP_PIXELS
-                ),
-            ));
-        }
+        self.rule(rules::heightmap_total(key, total))?;
         self.heightmap_pixels.set(total);
         // Decode under limits that match what was just checked, and trust only the decoded
         // image's own size (the file may have changed since its header was read).
@@ -657,52 +560,33 @@ impl Validator<'_> {
         let need = |name: &str, v: Option<[f64; 3]>| {
             v.ok_or_else(|| self.invalid(&sub(name), format!("is required for {kind}")))
         };
+        let attenuation = || {
+            let [a0, a1, a2] = f.attenuation.unwrap_or([1.0, 0.0, 0.0]);
+            Attenuation { a0, a1, a2 }
+        };
         let emitter = match f.kind {
             LightName::Directional => Emitter::Directional {
                 direction: self.direction(&sub("direction"), need("direction", f.direction)?)?,
             },
             LightName::Point => Emitter::Point {
                 position: self.point(&sub("position"), need("position", f.position)?)?,
-                attenuation: self.attenuation(&sub("attenuation"), f.attenuation)?,
+                attenuation: attenuation(),
             },
             LightName::Spot => {
                 let axis = self.direction(&sub("direction"), need("direction", f.direction)?)?;
-                let focus = self.number(&sub("focus"), f.focus.unwrap_or(1.0))?;
-                if focus < 0.0 {
-                    return Err(self.invalid(&sub("focus"), format!("{focus} is negative")));
-                }
-                let outer = self.number(&sub("outer_angle_deg"), f.outer_angle_deg.unwrap_or(45.0))?;
-                if !(outer > 0.0 && outer < 180.0) {
-                    return Err(self.invalid(&sub("outer_angle_deg"), format!("{outer} is not in (0, 180)")));
-                }
+                let focus = f.focus.unwrap_or(1.0);
+                let outer = self.degrees(&sub("outer_angle_deg"), f.outer_angle_deg.unwrap_or(45.0))?;
+                let cone = SpotCone::new(axis, focus, outer).expect("the axis was normalised");
                 Emitter::Spot {
                     position: self.point(&sub("position"), need("position", f.position)?)?,
-                    attenuation: self.attenuation(&sub("attenuation"), f.attenuation)?,
-                    cone: SpotCone::new(axis, focus, outer.to_radians()).expect("axis checked non-zero"),
+                    attenuation: attenuation(),
+                    cone,
                 }
             }
         };
-        Ok(Light { intensity, emitter })
-    }
-
-    fn attenuation(&self, key: Key, f: Option<[f64; 3]>) -> Result<Attenuation> {
-        let [a0, a1, a2] = f.unwrap_or([1.0, 0.0, 0.0]);
-        for (i, c) in [a0, a1, a2].iter().enumerate() {
-            self.number(&format!("{key}[{i}]"), *c)?;
-        }
-        if a0 < limits::MIN_POSITIVE {
-            return Err(self.invalid(
-                key,
-                format!("a0 = {a0} must be > 0 (at least {:e}): f_att = 1/a0 at d = 0", limits::MIN_POSITIVE),
-            ));
-        }
-        let a = Attenuation { a0, a1, a2 };
-        if !a.is_positive_for_all_distances() {
-            return Err(self.invalid(key, format!(
-                "[{a0}, {a1}, {a2}]: a0 + a1·d + a2·d² must be finite and > 0 for every distance d ≥ 0 (e.g. a0 > 0 and a1, a2 ≥ 0)"
-            )));
-        }
-        Ok(a)
+        let light = Light { intensity, emitter };
+        self.rule(rules::light(key, &light))?;
+        Ok(light)
     }
 
     fn unused(&self, key: Key, present: bool, user: &str) -> Result<()> {
@@ -712,62 +596,32 @@ impl Validator<'_> {
         Ok(())
     }
 
-    /// A finite number within ±[`limits::MAX_MAGNITUDE`].
-    fn number(&self, key: Key, v: f64) -> Result<f64> {
-        if !v.is_finite() {
-            return Err(self.invalid(key, format!("{v} is not a finite number")));
-        }
-        if v.abs() > limits::MAX_MAGNITUDE {
-            return Err(self.invalid(
-                key,
-                format!(
-                    "{v} is beyond ±{:e}; scale the scene (the fast shader works in f32)",
-                    limits::MAX_MAGNITUDE
-                ),
-            ));
-        }
-        Ok(v)
+    fn rule_value<T>(&self, r: std::result::Result<T, rules::Violation>) -> Result<T> {
+        r.map_err(|v| v.in_source(self.file))
     }
 
-    /// A length: a number of at least [`limits::MIN_POSITIVE`].
-    fn positive(&self, key: Key, v: f64) -> Result<f64> {
-        if self.number(key, v)? < limits::MIN_POSITIVE {
-            return Err(self.invalid(key, format!("{v} must be > 0 (at least {:e})", limits::MIN_POSITIVE)));
-        }
-        Ok(v)
+    /// An angle given in degrees (a number), in radians.
+    fn degrees(&self, key: Key, v: f64) -> Result<f64> {
+        self.rule(rules::number(key, v))?;
+        Ok(v.to_radians())
     }
 
     fn point(&self, key: Key, v: [f64; 3]) -> Result<DVec3> {
-        for (i, c) in v.iter().enumerate() {
-            self.number(&format!("{key}[{i}]"), *c)?;
-        }
+        self.rule(rules::vector(key, &v))?;
         Ok(DVec3::from_array(v))
     }
 
-    fn point2(&self, key: Key, v: [f64; 2]) -> Result<DVec2> {
-        for (i, c) in v.iter().enumerate() {
-            self.number(&format!("{key}[{i}]"), *c)?;
-        }
-        Ok(DVec2::from_array(v))
-    }
-
     fn direction(&self, key: Key, v: [f64; 3]) -> Result<DVec3> {
-        self.point(key, v)?
-            .try_normalize()
-            .ok_or_else(|| self.invalid(key, "has zero length (or is too long to normalise)"))
+        self.rule_value(rules::normalised(key, DVec3::from_array(v)))
     }
 
     fn colour(&self, key: Key, v: Option<Colour>, default: Rgb) -> Result<Rgb> {
         let Some(Colour(c)) = v else {
             return Ok(default);
         };
-        for (i, x) in c.iter().enumerate() {
-            let x = self.number(&format!("{key}[{i}]"), *x)?;
-            if x < 0.0 {
-                return Err(self.invalid(key, format!("{x} is negative; colours and intensities are ≥ 0")));
-            }
-        }
-        Ok(Rgb::from_array(c))
+        let c = Rgb::from_array(c);
+        self.rule(rules::colour(key, c))?;
+        Ok(c)
     }
 }
 
@@ -778,33 +632,6 @@ fn kind_str(k: KindName) -> &'static str {
         KindName::Waves => "waves",
         KindName::Image => "image",
     }
-}
-
-/// Refuses a render whose pixels or samples are over the budget in [`limits`].
-///
-/// # Errors
-/// [`Error::TooLarge`] naming `what` and the limit it is over.
-pub fn check_budget(what: &str, width: u64, height: u64, samples: u64) -> Result<()> {
-    let pixels = width.saturating_mul(height);
-    let work = pixels.saturating_mul(samples.saturating_mul(samples));
-    let side = u64::from(limits::MAX_SIDE);
-    let reason = if width == 0 || height == 0 {
-        format!("{width}×{height} pixels: a side is 0")
-    } else if width > side || height > side {
-        format!("{width}×{height} pixels: a side is over the limit of {side}")
-    } else if pixels > limits::MAX_PIXELS {
-        format!("{width}×{height} = {pixels} pixels is over the budget of {} pixels", limits::MAX_PIXELS)
-    } else if samples == 0 || samples > u64::from(limits::MAX_SAMPLES) {
-        format!("{samples}×{samples} samples per pixel: n must be in 1..={}", limits::MAX_SAMPLES)
-    } else if work > limits::MAX_SAMPLE_WORK {
-        format!(
-            "{width}×{height} pixels × {samples}×{samples} samples = {work} samples is over the budget of {} samples",
-            limits::MAX_SAMPLE_WORK
-        )
-    } else {
-        return Ok(());
-    };
-    Err(Error::TooLarge { what: what.into(), reason })
 }
 
 #[cfg(test)]

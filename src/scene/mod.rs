@@ -1,17 +1,21 @@
 //! A scene: checked domain types the renderer takes as they are.
 //!
 //! [`Scene::from_toml`] parses and validates a scene file completely first (the
-//! [`mod@file`] module), so the renderer never meets a value it must guess about.
+//! [`mod@file`] module); [`Scene::validate`] checks a scene however it was built, with the
+//! same rules ([`rules`]), and the renderer calls it, so it never meets a value it must
+//! guess about.
 
 pub mod file;
+pub mod rules;
 
 use crate::camera::{Camera, Projection};
 use crate::color::Encoding;
-use crate::lighting::{Light, Material, Rgb, SpecularModel};
+use crate::lighting::{Light, Lighting, Material, Rgb, SpecularModel};
 use crate::surface::Surface;
 use glam::DVec3;
 
 pub use file::LoadOptions;
+pub use rules::Violation;
 
 /// Where a polygonal sphere's lighting is evaluated (the lesson of figures 1 and 12).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -135,6 +139,13 @@ impl Scene {
     /// heightmap read errors.
     pub fn from_toml(text: &str, name: &str, options: &LoadOptions) -> crate::Result<Scene> {
         file::parse(text, name, options)
+    }
+
+    /// The scene-wide part of the model that [`crate::lighting::shade`] takes: I_a, the
+    /// lights and the specular model.
+    #[must_use]
+    pub fn lighting(&self) -> Lighting<'_> {
+        Lighting { I_a: self.ambient, lights: &self.lights, model: self.model }
     }
 
     /// Reads and validates a scene file; heightmap paths are relative to its folder.

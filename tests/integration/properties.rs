@@ -383,7 +383,8 @@ fn sphere_scene() -> impl Strategy<Value = Scene> {
         let placed = move || (unit(), 1.5f64..20.0).prop_map(move |(u, k)| c + k * r * u);
         let falloff = move || {
             (0.1f64..10.0, prop_oneof![Just(0.0), 0.0f64..1.0], prop_oneof![Just(0.0), 0.0f64..1.0])
-                .prop_map(move |(a0, a1, a2)| Attenuation { a0, a1: a1 / r, a2: a2 / (r * r) })
+                // a2 within the numbers a scene may hold (it reaches 10¹² at r = 10⁻⁶).
+                .prop_map(move |(a0, a1, a2)| Attenuation { a0, a1: a1 / r, a2: (a2 / (r * r)).min(1e9) })
         };
         let emitter = prop_oneof![
             unit().prop_map(|direction| Emitter::Directional { direction }),
