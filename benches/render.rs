@@ -14,11 +14,11 @@ fn shader(c: &mut Criterion) {
     group.sample_size(20);
     let scene = sphere_scene(1024).expect("shipped scene");
     group.bench_function("fast path (f32x8, fast pow, sRGB table)", |b| {
-        b.iter(|| render_rgba(black_box(&scene), FastOptions::default()))
+        b.iter(|| render_rgba(black_box(&scene), FastOptions::default()));
     });
     let small = sphere_scene(256).expect("shipped scene");
     group.bench_function("f64 path, 256² (linear, before encoding)", |b| {
-        b.iter(|| render_linear(black_box(&small), &[Layer::Total]))
+        b.iter(|| render_linear(black_box(&small), &[Layer::Total]));
     });
     group.finish();
 }

@@ -264,6 +264,9 @@ fn rgba(img: &LinearImage) -> Vec<u8> {
 ///
 /// # Errors
 /// Only if a scene fails to build (it does not for the bench's own scenes).
+///
+/// # Panics
+/// If one of the bench's own scenes, valid by construction, fails to render.
 pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Vec<Row>, f64)> {
     let mut rows = Vec::new();
     let scene = sphere_scene(options.size)?;
@@ -486,6 +489,9 @@ pub fn table(rows: &[Row]) -> String {
 ///
 /// # Errors
 /// [`crate::Error::TooLarge`] never in practice (a fixed 1100 × 720 canvas).
+///
+/// # Panics
+/// Never: the canvas has a fixed, valid size.
 pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
     use crate::draw::{SERIES, legend_strip, rgb};

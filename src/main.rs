@@ -1,5 +1,8 @@
 //! The `phongfig` command line: parse, call the library, print `error: …`, exit non-zero.
 
+// The binary is the one place that prints.
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
 use clap::{Parser, Subcommand, ValueEnum};
 use phongfig::figures::{self, Lang};
 use phongfig::lighting::SpecularModel;

@@ -97,7 +97,7 @@ fn legend_rows<S: Into<Option<Stroke>> + Copy>(
     for unit in units {
         match rows.last_mut() {
             Some(row) if row_width(entries, &[row.as_slice(), &unit].concat(), style) <= width => {
-                row.extend(unit)
+                row.extend(unit);
             }
             _ => rows.push(unit),
         }

@@ -358,6 +358,9 @@ impl Plot {
     /// label next to point `i`: the first of eight positions around the marker
     /// (upper right first) that stays inside the data area and clear of every marker and
     /// earlier label. Points outside the area are skipped. Returns the label boxes.
+    ///
+    /// # Panics
+    /// Never: every label has candidate positions to choose from.
     pub fn points(
         &self,
         canvas: &mut Canvas,
@@ -502,7 +505,7 @@ fn draw_marker(canvas: &mut Canvas, p: Point, marker: &Marker) {
             stroke,
         ),
         MarkerShape::Triangle => {
-            canvas.polygon(&pts(&[(0.0, -1.2), (1.1, 0.8), (-1.1, 0.8)]), Some(marker.fill), stroke)
+            canvas.polygon(&pts(&[(0.0, -1.2), (1.1, 0.8), (-1.1, 0.8)]), Some(marker.fill), stroke);
         }
     }
 }

@@ -92,9 +92,9 @@ pub(crate) fn push_arc(pb: &mut PathBuilder, c: Point, r: f32, a0: f32, a1: f32,
     let tangent = |a: f32| Point::from_xy(-a.sin(), -a.cos());
     let p0 = at(a0);
     if start {
-        pb.move_to(p0.x, p0.y)
+        pb.move_to(p0.x, p0.y);
     } else {
-        pb.line_to(p0.x, p0.y)
+        pb.line_to(p0.x, p0.y);
     }
     for i in 0..n {
         let (t0, t1) = (a0 + d * i as f32, a0 + d * (i + 1) as f32);

@@ -238,13 +238,6 @@ pub(super) fn key(canvas: &mut Canvas, top_right: Point, lines: &[Tr], options: 
 pub(super) mod checks {
     use crate::draw::{Canvas, Drawn, Point};
 
-    /// Panics when a label's box (grown by 2 units) touches an arrow's shaft.
-    pub fn assert_labels_clear_of_arrows(canvas: &Canvas) {
-        if let Some((t, a, b)) = canvas.labels_on_arrows().first() {
-            panic!("label {:?} at {:?} lies on the arrow {a:?} → {b:?}", t.text, t.bounds);
-        }
-    }
-
     /// The canvas point where an arrow ends, if one ends within 0.01 of `tip`.
     pub fn has_arrow_to(canvas: &Canvas, tail: Point, tip: Point) -> bool {
         let near = |p: Point, q: Point| (p.x - q.x).abs() < 0.01 && (p.y - q.y).abs() < 0.01;

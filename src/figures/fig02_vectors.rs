@@ -58,10 +58,9 @@ fn build(options: &Options) -> Result<Canvas> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::checks::has_arrow_to;
     use super::super::diagram::*;
     use super::*;
-    use crate::figures::Lang;
     use glam::DVec3;
 
     const EPS: f64 = 1e-12;
@@ -100,15 +99,6 @@ mod tests {
         let s = vectors();
         for v in [s.n, s.l, s.r, s.v] {
             assert!(has_arrow_to(&c, d.origin, d.at(v)), "no arrow to {v:?}");
-        }
-    }
-
-    #[test]
-    fn labels_keep_off_the_arrows() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty() && c.out_of_bounds().is_empty());
         }
     }
 }

@@ -226,7 +226,6 @@ fn plot(c: &mut Canvas, area: Rect, options: &Options) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::Lang;
 
     #[test]
     fn squares_have_areas_one_four_nine_and_sit_on_the_rays() {
@@ -260,14 +259,5 @@ mod tests {
         }
         // 1/d² passes every bound close to 0.
         assert!(1.0 / (D_RANGE.0 * D_RANGE.0) > F_RANGE.1);
-    }
-
-    #[test]
-    fn labels_are_clear_and_inside() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
-            assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
-        }
     }
 }

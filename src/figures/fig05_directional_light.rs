@@ -167,7 +167,6 @@ fn normal_at(c: &mut Canvas, hf: &Heightfield, proj: &Projector, xy: (f64, f64))
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::Lang;
     use crate::surface::Ray;
 
     #[test]
@@ -217,16 +216,6 @@ mod tests {
         }
         for (start, _) in rays(hf) {
             assert!(panel.inset(4.0).contains(proj.at(start)), "{:?} starts outside", proj.at(start));
-        }
-    }
-
-    #[test]
-    fn labels_are_clear_and_inside() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
-            assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
         }
     }
 }

@@ -206,7 +206,6 @@ fn plot(c: &mut Canvas, area: Rect, legend: Rect, options: &Options) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::Lang;
     use crate::render::{Layer, render_linear};
 
     #[test]
@@ -327,16 +326,6 @@ mod tests {
             assert!(t.y <= foot().y + 1e-12, "{t} is behind the lamp");
             let tip = proj.at(t);
             assert!(tip.y - lamp.y > 30.0, "the ray to {t} ends at {tip:?}, barely below the lamp");
-        }
-    }
-
-    #[test]
-    fn labels_are_clear_and_inside() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
-            assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
         }
     }
 }

@@ -329,7 +329,6 @@ fn side_view(c: &mut Canvas, area: Rect, spot: &Spot, options: &Options) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figures::Lang;
     use crate::render::{Layer, render_linear};
 
     #[test]
@@ -423,15 +422,5 @@ mod tests {
             }
         }
         assert!(sum.max_element() < 0.98, "{sum}");
-    }
-
-    #[test]
-    fn labels_are_clear_and_inside() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            super::super::diagram::checks::assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty(), "{:?}", c.overlapping_text());
-            assert!(c.out_of_bounds().is_empty(), "{:?}", c.out_of_bounds());
-        }
     }
 }

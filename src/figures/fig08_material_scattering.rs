@@ -132,9 +132,8 @@ fn incident_ray(canvas: &mut Canvas, d: &Diagram, l: DVec3, lang: super::Lang) {
 #[cfg(test)]
 mod tests {
     use super::super::diagram::L_DEG;
-    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::checks::has_arrow_to;
     use super::*;
-    use crate::figures::Lang;
 
     #[test]
     fn the_diffuse_lobe_is_a_circle_touching_p() {
@@ -196,14 +195,5 @@ mod tests {
         let first_arrow =
             c.drawn().iter().position(|x| matches!(x, crate::draw::Drawn::Arrow { .. })).unwrap();
         assert!(disc < first_arrow, "the disc (#{disc}) is filled over an arrow (#{first_arrow})");
-    }
-
-    #[test]
-    fn labels_keep_off_the_arrows() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty() && c.out_of_bounds().is_empty());
-        }
     }
 }

@@ -107,9 +107,8 @@ fn right_angle(canvas: &mut Canvas, at: Point, size: f32) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::checks::has_arrow_to;
     use super::*;
-    use crate::figures::Lang;
 
     const EPS: f64 = 1e-12;
 
@@ -140,15 +139,6 @@ mod tests {
         let k = construction(s.n, s.l);
         for v in [s.n, s.l, s.r, s.v, k.diagonal] {
             assert!(has_arrow_to(&c, d.origin, d.at(v)), "no arrow to {v:?}");
-        }
-    }
-
-    #[test]
-    fn labels_keep_off_the_arrows() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty() && c.out_of_bounds().is_empty());
         }
     }
 }

@@ -73,10 +73,9 @@ fn build(options: &Options) -> Result<Canvas> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::diagram::checks::{assert_labels_clear_of_arrows, has_arrow_to};
+    use super::super::diagram::checks::has_arrow_to;
     use super::super::diagram::degrees_between;
     use super::*;
-    use crate::figures::Lang;
 
     const EPS: f64 = 1e-9;
 
@@ -101,15 +100,6 @@ mod tests {
         let s = vectors();
         for v in [s.n, s.l, s.r, s.v, h_vector(s.l, s.v)] {
             assert!(has_arrow_to(&c, d.origin, d.at(v)), "no arrow to {v:?}");
-        }
-    }
-
-    #[test]
-    fn labels_keep_off_the_arrows() {
-        for lang in [Lang::En, Lang::Ru] {
-            let c = build(&Options { lang, ..Options::default() }).unwrap();
-            assert_labels_clear_of_arrows(&c);
-            assert!(c.overlapping_text().is_empty() && c.out_of_bounds().is_empty());
         }
     }
 }

@@ -704,9 +704,9 @@ impl SrgbLut {
             while z - a > 1 {
                 let mid = a + (z - a) / 2;
                 if encode_channel(f64::from(f32::from_bits(mid)), Encoding::Srgb) == l0 {
-                    a = mid
+                    a = mid;
                 } else {
-                    z = mid
+                    z = mid;
                 }
             }
             threshold.push(f32::from_bits(z));

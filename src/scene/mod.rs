@@ -118,6 +118,9 @@ impl Default for Scene {
 }
 
 /// The default camera: orthographic, eye (0, 0, 10), target the origin, up +y, 2.5 tall.
+///
+/// # Panics
+/// Never: the constant camera is not degenerate.
 #[must_use]
 pub fn default_camera() -> Camera {
     Camera::look_at(

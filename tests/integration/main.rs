@@ -1,5 +1,8 @@
 //! All integration tests in one binary, a module per feature.
 
+// Test helpers outside `#[test]` functions unwrap too: a failure should panic there.
+#![allow(clippy::unwrap_used)]
+
 mod cli;
 mod figures;
 mod properties;
