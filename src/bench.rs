@@ -566,7 +566,7 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     }
     let style = TextStyle::new(14.0).with_color(rgb(34, 34, 34));
     legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend, &style);
-    Ok(c.into_pixmap())
+    Ok(c.into_pixmap().expect("a fixed, small canvas"))
 }
 
 /// "flat, 16×8 polygons" → "16×8".

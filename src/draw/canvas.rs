@@ -1,23 +1,27 @@
-//! The canvas: a pixmap addressed in logical units, plus a log of what was drawn.
+//! The canvas: a drawing in logical units, recorded as a display list.
 //!
-//! Every drawing call takes logical coordinates (y down, like CSS px) and the canvas
-//! applies one `Transform::from_scale(scale, scale)` when it rasterises, so a figure laid
-//! out once renders at any resolution. Besides pixels, each call appends a [`Drawn`]
-//! record (text boxes with their strings, arrow tail/tip pairs, shape bounds) so that
-//! figure tests can check geometry — "no label is clipped or overlaps another" — without
-//! comparing images.
+//! Every drawing call takes logical coordinates (y down, like CSS px) and appends one
+//! [`Item`] — a filled or stroked path, an arrow, a run of text, an image, the start or end
+//! of a clip or of a named group — to the canvas's list. Nothing is rasterised while a
+//! figure is drawn: the list is emitted afterwards by a backend, the same list for every
+//! output — [`Canvas::to_pixmap`] (tiny-skia, device pixels = logical × `scale`),
+//! [`Canvas::to_svg`] and [`Canvas::to_pdf`].
 //!
-//! A clip ([`Canvas::with_clip_rect`], [`Canvas::with_clip_path`]) is a device-space
-//! antialiased mask; while it is active, recorded bounds are intersected with it.
+//! The geometry checks read the same list: [`Canvas::drawn`] describes each item by its
+//! logical bounds (text boxes with their strings, arrow tail/tip pairs, shape bounds, cut
+//! to the clip in force), so that figure tests can check "no label is clipped or overlaps
+//! another" without comparing images.
 
-use tiny_skia::{
-    Color, FillRule, FilterQuality, Mask, Paint, Path, PathBuilder, Pixmap, PixmapPaint, Point, Transform,
-};
+use std::sync::Arc;
 
+use tiny_skia::{Path, PathBuilder, Pixmap, Point};
+
+use super::display::Item;
 use super::geom::Rect;
 use super::style::Stroke;
+use tiny_skia::Color;
 
-/// One recorded drawing operation, in logical units.
+/// One recorded drawing operation as the geometry checks see it, in logical units.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Drawn {
     /// A text label: its layout box (advance width × ascent + descent, widened to the ink)
@@ -62,7 +66,7 @@ impl Drawn {
     }
 }
 
-/// A text record borrowed from the canvas log.
+/// A text record borrowed from the canvas's list.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TextBox<'a> {
     /// Logical bounding box.
@@ -71,41 +75,37 @@ pub struct TextBox<'a> {
     pub text: &'a str,
 }
 
-struct Clip {
-    mask: Mask,
-    bounds: Rect,
-}
-
-/// A pixmap of `ceil(width·scale) × ceil(height·scale)` device pixels addressed in
-/// logical units, with a log of everything drawn on it.
+/// A drawing of `width × height` logical units, to be emitted at `scale` device pixels
+/// per unit: its background and display list.
+#[derive(Clone, Debug)]
 pub struct Canvas {
-    pixmap: Pixmap,
     width: f32,
     height: f32,
     scale: f32,
-    log: Vec<Drawn>,
-    clip: Option<Clip>,
+    background: Color,
+    items: Vec<Item>,
 }
+
+/// Largest device side a canvas may have (tiny-skia's pixmaps and masks take more, but
+/// nothing here needs it).
+const MAX_DEVICE_SIDE: f32 = 65_535.0;
 
 impl Canvas {
     /// A canvas of `width × height` logical units at `scale` device pixels per unit,
     /// filled with `background`.
     ///
     /// Returns `None` when a size or the scale is not finite and positive, or when the
-    /// device size is too large for a pixmap (tiny-skia's limit).
+    /// device size is over 65 535 pixels a side.
     #[must_use]
     pub fn new(width: f32, height: f32, scale: f32, background: Color) -> Option<Canvas> {
         let ok = |v: f32| v.is_finite() && v > 0.0;
         if !(ok(width) && ok(height) && ok(scale)) {
             return None;
         }
-        let (pw, ph) = ((width * scale).ceil(), (height * scale).ceil());
-        if pw > 65_535.0 || ph > 65_535.0 {
+        if (width * scale).ceil() > MAX_DEVICE_SIDE || (height * scale).ceil() > MAX_DEVICE_SIDE {
             return None;
         }
-        let mut pixmap = Pixmap::new(pw as u32, ph as u32)?;
-        pixmap.fill(background);
-        Some(Canvas { pixmap, width, height, scale, log: Vec::new(), clip: None })
+        Some(Canvas { width, height, scale, background, items: Vec::new() })
     }
 
     /// Logical width.
@@ -120,10 +120,23 @@ impl Canvas {
         self.height
     }
 
-    /// Device pixels per logical unit.
+    /// Device pixels per logical unit (of [`Canvas::to_pixmap`], and of the rendered
+    /// panels a figure places on the canvas).
     #[must_use]
     pub fn scale(&self) -> f32 {
         self.scale
+    }
+
+    /// The colour the canvas is filled with before its items.
+    #[must_use]
+    pub fn background(&self) -> Color {
+        self.background
+    }
+
+    /// The size of [`Canvas::to_pixmap`]: `ceil(width·scale) × ceil(height·scale)`.
+    #[must_use]
+    pub fn device_size(&self) -> (u32, u32) {
+        ((self.width * self.scale).ceil() as u32, (self.height * self.scale).ceil() as u32)
     }
 
     /// The logical rectangle `(0, 0, width, height)`.
@@ -132,34 +145,89 @@ impl Canvas {
         Rect::from_xywh(0.0, 0.0, self.width, self.height)
     }
 
-    /// The pixels drawn so far (premultiplied).
+    /// The display list, in drawing order.
     #[must_use]
-    pub fn pixmap(&self) -> &Pixmap {
-        &self.pixmap
+    pub fn items(&self) -> &[Item] {
+        &self.items
     }
 
-    /// Consumes the canvas and returns its pixels (premultiplied; `save_png` demultiplies).
+    /// The drawing rasterised by tiny-skia (premultiplied; `save_png` demultiplies).
+    /// `None` only when the pixmap cannot be allocated.
     #[must_use]
-    pub fn into_pixmap(self) -> Pixmap {
-        self.pixmap
+    pub fn to_pixmap(&self) -> Option<Pixmap> {
+        super::raster::rasterise(self)
     }
 
-    /// Everything drawn so far, in drawing order.
+    /// Consumes the canvas and rasterises it ([`Canvas::to_pixmap`]).
     #[must_use]
-    pub fn drawn(&self) -> &[Drawn] {
-        &self.log
+    pub fn into_pixmap(self) -> Option<Pixmap> {
+        self.to_pixmap()
+    }
+
+    /// Appends another canvas's items, drawn at the same place (its top-left corner at
+    /// this one's), with its background under them where it differs from this one's.
+    pub fn append(&mut self, other: Canvas) {
+        if other.background != self.background {
+            self.fill_rect(other.bounds(), other.background);
+        }
+        self.items.extend(other.items);
+    }
+
+    /// Every item the geometry checks see, described by its logical bounds cut to the clip
+    /// in force, in drawing order. Items wholly clipped away or not finite are left out.
+    #[must_use]
+    pub fn drawn(&self) -> Vec<Drawn> {
+        self.visible()
+            .map(|(bounds, item)| match item {
+                Item::Text(run) => Drawn::Text { bounds, text: run.markup.clone() },
+                Item::Arrow { tail, tip, .. } => Drawn::Arrow { tail: *tail, tip: *tip, bounds },
+                Item::Image { .. } => Drawn::Image { bounds },
+                _ => Drawn::Shape { bounds },
+            })
+            .collect()
     }
 
     /// All text records, in drawing order.
     #[must_use]
     pub fn text_boxes(&self) -> Vec<TextBox<'_>> {
-        self.log
-            .iter()
-            .filter_map(|d| match d {
-                Drawn::Text { bounds, text } => Some(TextBox { bounds: *bounds, text }),
+        self.visible()
+            .filter_map(|(bounds, item)| match item {
+                Item::Text(run) => Some(TextBox { bounds, text: &run.markup }),
                 _ => None,
             })
             .collect()
+    }
+
+    /// Drawable items with their bounds cut to the clip in force (the clips' bounding
+    /// boxes, intersected as they nest).
+    fn visible(&self) -> impl Iterator<Item = (Rect, &Item)> {
+        let mut clips: Vec<Option<Rect>> = Vec::new();
+        self.items.iter().filter_map(move |item| {
+            match item {
+                Item::ClipBegin(path) => {
+                    let b = Rect::from(path.bounds());
+                    let cut = match clips.last() {
+                        Some(outer) => outer.and_then(|o| o.intersection(&b)),
+                        None => Some(b),
+                    };
+                    clips.push(cut);
+                    return None;
+                }
+                Item::ClipEnd => {
+                    clips.pop();
+                    return None;
+                }
+                _ => {}
+            }
+            let b = item.bounds()?;
+            if !b.is_finite() {
+                return None;
+            }
+            match clips.last() {
+                None => Some((b, item)),
+                Some(clip) => clip.and_then(|c| b.intersection(&c)).map(|cut| (cut, item)),
+            }
+        })
     }
 
     /// Every pair of text boxes that share an area (touching boxes do not count).
@@ -182,10 +250,9 @@ impl Canvas {
     #[must_use]
     pub fn labels_on_arrows(&self) -> Vec<(TextBox<'_>, Point, Point)> {
         let arrows: Vec<(Point, Point)> = self
-            .drawn()
-            .iter()
-            .filter_map(|d| match d {
-                Drawn::Arrow { tail, tip, .. } => Some((*tail, *tip)),
+            .visible()
+            .filter_map(|(_, item)| match item {
+                Item::Arrow { tail, tip, .. } => Some((*tail, *tip)),
                 _ => None,
             })
             .collect();
@@ -211,9 +278,9 @@ impl Canvas {
 
     /// Every record that sticks out of the canvas by more than 0.01 logical units.
     #[must_use]
-    pub fn out_of_bounds(&self) -> Vec<&Drawn> {
+    pub fn out_of_bounds(&self) -> Vec<Drawn> {
         let canvas = self.bounds();
-        self.log.iter().filter(|d| !canvas.contains_rect(&d.bounds(), 0.01)).collect()
+        self.drawn().into_iter().filter(|d| !canvas.contains_rect(&d.bounds(), 0.01)).collect()
     }
 
     /// The coordinate nearest `v` at which a horizontal or vertical line `width` wide
@@ -243,64 +310,34 @@ impl Canvas {
 
     /// Fills a path given in logical units (non-zero winding, antialiased).
     pub fn fill_path(&mut self, path: &Path, color: Color) {
-        self.paint_fill(path, color, Transform::identity());
-        self.record(Drawn::Shape { bounds: path.bounds().into() });
+        self.items.push(Item::Fill { path: path.clone(), color });
     }
 
     /// Strokes a path given in logical units; the stroke width is logical too.
     ///
     /// Strokes of non-positive or non-finite width are skipped.
     pub fn stroke_path(&mut self, path: &Path, stroke: &Stroke) {
-        if self.paint_stroke(path, stroke) {
-            let bounds = Rect::from(path.bounds()).outset(stroke.width / 2.0);
-            self.record(Drawn::Shape { bounds });
+        if stroke.is_drawable() {
+            self.items.push(Item::Stroke { path: path.clone(), stroke: *stroke });
         }
     }
 
-    /// Fills a path after a logical-space `transform`, without recording it.
-    pub(crate) fn paint_fill(&mut self, path: &Path, color: Color, transform: Transform) {
-        let ts = transform.post_scale(self.scale, self.scale);
-        let mask = self.clip.as_ref().map(|c| &c.mask);
-        self.pixmap.fill_path(path, &solid(color), FillRule::Winding, ts, mask);
-    }
-
-    /// Strokes a path without recording it; false when the stroke is invalid.
-    pub(crate) fn paint_stroke(&mut self, path: &Path, stroke: &Stroke) -> bool {
-        let Some(sk) = stroke.to_skia() else { return false };
-        let ts = Transform::from_scale(self.scale, self.scale);
-        let mask = self.clip.as_ref().map(|c| &c.mask);
-        self.pixmap.stroke_path(path, &solid(stroke.color), &sk, ts, mask);
-        true
+    /// Appends an item (the drawing modules build arrows and text runs).
+    pub(crate) fn push(&mut self, item: Item) {
+        self.items.push(item);
     }
 
     /// Places an image into the logical rectangle `rect`.
     ///
-    /// When the image already has the rectangle's device size and the rectangle starts
-    /// on a device pixel, the pixels are copied exactly; otherwise the image is resampled
-    /// with a bicubic filter. Empty or non-finite rectangles are skipped.
+    /// The raster backend copies the pixels exactly when the image has the rectangle's
+    /// device size and the rectangle starts on a device pixel, and resamples it with a
+    /// bicubic filter otherwise; the vector backends embed it losslessly. Empty or
+    /// non-finite rectangles are skipped.
     pub fn draw_image(&mut self, image: &Pixmap, rect: Rect) {
         if rect.is_empty() {
             return;
         }
-        let s = self.scale;
-        let (x, y) = (rect.left * s, rect.top * s);
-        let (w, h) = (rect.width() * s, rect.height() * s);
-        let whole = |v: f32| (v - v.round()).abs() < 1e-3;
-        let exact = whole(x)
-            && whole(y)
-            && (w - image.width() as f32).abs() < 1e-3
-            && (h - image.height() as f32).abs() < 1e-3;
-        let mask = self.clip.as_ref().map(|c| &c.mask);
-        if exact {
-            let paint = PixmapPaint::default();
-            let (xi, yi) = (x.round() as i32, y.round() as i32);
-            self.pixmap.draw_pixmap(xi, yi, image.as_ref(), &paint, Transform::identity(), mask);
-        } else {
-            let paint = PixmapPaint { quality: FilterQuality::Bicubic, ..PixmapPaint::default() };
-            let ts = Transform::from_row(w / image.width() as f32, 0.0, 0.0, h / image.height() as f32, x, y);
-            self.pixmap.draw_pixmap(0, 0, image.as_ref(), &paint, ts, mask);
-        }
-        self.record(Drawn::Image { bounds: rect });
+        self.items.push(Item::Image { image: Arc::new(image.clone()), rect });
     }
 
     /// Runs `f` with drawing clipped to the logical rectangle `rect` (intersected with
@@ -314,61 +351,24 @@ impl Canvas {
 
     /// Runs `f` with drawing clipped to the inside of a logical path (antialiased).
     pub fn with_clip_path<R>(&mut self, path: &Path, f: impl FnOnce(&mut Canvas) -> R) -> R {
-        let ts = Transform::from_scale(self.scale, self.scale);
-        let (pw, ph) = (self.pixmap.width(), self.pixmap.height());
-        let bounds: Rect = path.bounds().into();
-        let new = match &self.clip {
-            Some(old) => {
-                let mut mask = old.mask.clone();
-                mask.intersect_path(path, FillRule::Winding, true, ts);
-                let b = old.bounds.intersection(&bounds).unwrap_or_default();
-                Clip { mask, bounds: b }
-            }
-            None => {
-                // A mask of the pixmap's own (valid, non-zero) size cannot fail to allocate.
-                let Some(mut mask) = Mask::new(pw, ph) else { return f(self) };
-                mask.fill_path(path, FillRule::Winding, true, ts);
-                Clip { mask, bounds }
-            }
-        };
-        let saved = self.clip.replace(new);
+        self.items.push(Item::ClipBegin(path.clone()));
         let out = f(self);
-        self.clip = saved;
+        self.items.push(Item::ClipEnd);
         out
     }
 
-    /// Appends a record, cutting its bounds to the active clip; records that are
-    /// entirely clipped away or not finite are dropped.
-    pub(crate) fn record(&mut self, d: Drawn) {
-        let b = d.bounds();
-        if !b.is_finite() {
-            return;
-        }
-        let d = match &self.clip {
-            None => d,
-            Some(c) => {
-                let Some(cut) = b.intersection(&c.bounds) else { return };
-                match d {
-                    Drawn::Text { text, .. } => Drawn::Text { bounds: cut, text },
-                    Drawn::Arrow { tail, tip, .. } => Drawn::Arrow { tail, tip, bounds: cut },
-                    Drawn::Shape { .. } => Drawn::Shape { bounds: cut },
-                    Drawn::Image { .. } => Drawn::Image { bounds: cut },
-                }
-            }
-        };
-        self.log.push(d);
+    /// Runs `f` with what it draws marked as one part of the figure called `id` (`plot`,
+    /// `legend`, `panel`, …): an SVG `<g id>` that a user can restyle. The raster and PDF
+    /// backends draw the same with or without it.
+    pub fn group<R>(&mut self, id: &'static str, f: impl FnOnce(&mut Canvas) -> R) -> R {
+        self.items.push(Item::GroupBegin(id));
+        let out = f(self);
+        self.items.push(Item::GroupEnd);
+        out
     }
 }
 
-/// A solid, antialiased paint.
-pub(crate) fn solid(color: Color) -> Paint<'static> {
-    let mut paint = Paint::default();
-    paint.set_color(color);
-    paint.anti_alias = true;
-    paint
-}
-
-/// A path that covers nothing (a degenerate 1e-6 square far outside any canvas).
+/// A path that covers nothing (a degenerate 1e-3 square far outside any canvas).
 fn empty_path() -> Path {
     let r = tiny_skia::Rect::from_xywh(-1e6, -1e6, 1e-3, 1e-3).expect("constant rect is valid");
     PathBuilder::from_rect(r)
@@ -381,7 +381,7 @@ mod tests {
     #[test]
     fn device_size_is_ceiled_and_scaled() {
         let c = Canvas::new(100.5, 40.0, 2.0, Color::WHITE).unwrap();
-        assert_eq!((c.pixmap().width(), c.pixmap().height()), (201, 80));
+        assert_eq!((c.to_pixmap().unwrap().width(), c.to_pixmap().unwrap().height()), (201, 80));
         assert_eq!((c.width(), c.height(), c.scale()), (100.5, 40.0, 2.0));
         assert!(Canvas::new(0.0, 10.0, 1.0, Color::WHITE).is_none());
         assert!(Canvas::new(10.0, 10.0, f32::NAN, Color::WHITE).is_none());
@@ -393,7 +393,7 @@ mod tests {
         img.fill(Color::from_rgba8(10, 200, 30, 255));
         let mut c = Canvas::new(30.0, 20.0, 2.0, Color::WHITE).unwrap();
         c.draw_image(&img, Rect::from_xywh(2.0, 3.0, 10.0, 5.0));
-        let px = |x, y| c.pixmap().pixel(x, y).unwrap();
+        let px = |x, y| c.to_pixmap().unwrap().pixel(x, y).unwrap();
         assert_eq!(px(4, 6).green(), 200);
         assert_eq!(px(23, 15).green(), 200);
         assert_eq!(px(24, 15).green(), 255, "right of the image is background");
@@ -407,7 +407,7 @@ mod tests {
         img.fill(Color::from_rgba8(10, 200, 30, 255));
         let mut c = Canvas::new(40.0, 20.0, 1.0, Color::WHITE).unwrap();
         c.draw_image(&img, Rect::from_xywh(5.5, 2.0, 20.0, 10.0));
-        let px = |x, y| c.pixmap().pixel(x, y).unwrap();
+        let px = |x, y| c.to_pixmap().unwrap().pixel(x, y).unwrap();
         assert_eq!(px(15, 7).green(), 200);
         assert_eq!(px(27, 7).red(), 255, "nothing right of the rect");
         assert_eq!(px(15, 14).red(), 255, "nothing below the rect");
@@ -419,12 +419,12 @@ mod tests {
         c.with_clip_rect(Rect::from_xywh(0.0, 0.0, 10.0, 20.0), |c| {
             c.fill_rect(Rect::from_xywh(5.0, 5.0, 10.0, 10.0), Color::BLACK);
         });
-        assert_eq!(c.pixmap().pixel(7, 7).unwrap().red(), 0);
-        assert_eq!(c.pixmap().pixel(12, 7).unwrap().red(), 255);
+        assert_eq!(c.to_pixmap().unwrap().pixel(7, 7).unwrap().red(), 0);
+        assert_eq!(c.to_pixmap().unwrap().pixel(12, 7).unwrap().red(), 255);
         assert_eq!(c.drawn()[0].bounds(), Rect::from_ltrb(5.0, 5.0, 10.0, 15.0));
         // The clip is gone afterwards.
         c.fill_rect(Rect::from_xywh(12.0, 12.0, 2.0, 2.0), Color::BLACK);
-        assert_eq!(c.pixmap().pixel(13, 13).unwrap().red(), 0);
+        assert_eq!(c.to_pixmap().unwrap().pixel(13, 13).unwrap().red(), 0);
     }
 
     #[test]

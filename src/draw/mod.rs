@@ -24,7 +24,7 @@
 //!
 //! // 200 × 120 logical units at scale 2: 400 × 240 pixels, same layout.
 //! let mut canvas = Canvas::new(200.0, 120.0, 2.0, Color::WHITE).unwrap();
-//! assert_eq!((canvas.pixmap().width(), canvas.pixmap().height()), (400, 240));
+//! assert_eq!(canvas.device_size(), (400, 240));
 //! // The normal N points up: a math-sense angle of π/2.
 //! let p = Point::from_xy(100.0, 100.0);
 //! let n = Point::from_xy(p.x + 70.0 * FRAC_PI_2.cos(), p.y - 70.0 * FRAC_PI_2.sin());
@@ -50,6 +50,7 @@
 
 mod axis;
 mod canvas;
+mod display;
 mod font;
 mod frame;
 mod geom;
@@ -59,6 +60,7 @@ mod legend;
 pub mod markup;
 mod plot;
 mod polar;
+mod raster;
 mod sample;
 mod shapes;
 mod style;
@@ -67,6 +69,7 @@ pub mod ticks;
 
 pub use axis::{Axis, AxisKind, Tick};
 pub use canvas::{Canvas, Drawn, TextBox};
+pub use display::{Item, PlacedGlyph, TextRun};
 pub use font::has_glyph;
 pub use frame::{Frame, Scale};
 pub use geom::Rect;

@@ -557,7 +557,7 @@ mod tests {
         // No ink above the area's top edge.
         let top = (p.area().top - 3.0) as u32;
         for x in 0..400 {
-            assert_eq!(c.pixmap().pixel(x, top).unwrap().red(), 255, "ink at x = {x}");
+            assert_eq!(c.to_pixmap().unwrap().pixel(x, top).unwrap().red(), 255, "ink at x = {x}");
         }
     }
 
@@ -592,7 +592,7 @@ mod tests {
             p.legend(&mut c, &[("$α = 2$", Stroke::new(1.0, Color::BLACK))], Corner::TopRight);
             p.points(&mut c, &[(0.3, 0.1)], &Marker::circle(5.0, Color::BLACK), &["$P$"]);
             let keep = |d: &&Drawn| matches!(d, Drawn::Text { .. } | Drawn::Arrow { .. });
-            (c.drawn().iter().filter(keep).cloned().collect::<Vec<_>>(), c.pixmap().width())
+            (c.drawn().iter().filter(keep).cloned().collect::<Vec<_>>(), c.to_pixmap().unwrap().width())
         };
         let ((one, w1), (two, w2)) = (draw(1.0), draw(2.0));
         assert_eq!((w1, w2), (400, 800));

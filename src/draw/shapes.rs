@@ -12,9 +12,10 @@
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
-use tiny_skia::{Color, Path, PathBuilder, Point, Transform};
+use tiny_skia::{Color, Path, PathBuilder, Point};
 
-use super::canvas::{Canvas, Drawn};
+use super::canvas::Canvas;
+use super::display::Item;
 use super::geom::{Rect, dir};
 use super::style::Stroke;
 use super::text::{Anchor, TextStyle, measure, place_outside};
@@ -186,16 +187,12 @@ impl Canvas {
     pub fn arrow(&mut self, tail: Point, tip: Point, style: &ArrowStyle) {
         let Some(geom) = arrow_geometry(tail, tip, style) else { return };
         let mut bounds = Rect::from_points(geom.head).unwrap_or_default();
-        match polyline_path(&[tail, geom.shaft_end], false) {
-            Some(shaft) if self.paint_stroke(&shaft, &style.stroke) => {
-                bounds = bounds.union(&Rect::from(shaft.bounds()).outset(style.stroke.width / 2.0));
-            }
-            _ => {}
+        let shaft = polyline_path(&[tail, geom.shaft_end], false).filter(|_| style.stroke.is_drawable());
+        if let Some(shaft) = &shaft {
+            bounds = bounds.union(&Rect::from(shaft.bounds()).outset(style.stroke.width / 2.0));
         }
-        if let Some(head) = polyline_path(&geom.head, true) {
-            self.paint_fill(&head, style.stroke.color, Transform::identity());
-        }
-        self.record(Drawn::Arrow { tail, tip, bounds });
+        let head = polyline_path(&geom.head, true);
+        self.push(Item::Arrow { shaft, head, stroke: style.stroke, tail, tip, bounds });
     }
 }
 
@@ -232,9 +229,10 @@ pub(crate) fn arrow_geometry(tail: Point, tip: Point, style: &ArrowStyle) -> Opt
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw::Drawn;
 
     fn dark(c: &Canvas, x: u32, y: u32) -> bool {
-        c.pixmap().pixel(x, y).is_some_and(|p| p.red() < 250)
+        c.to_pixmap().unwrap().pixel(x, y).is_some_and(|p| p.red() < 250)
     }
 
     #[test]
@@ -286,7 +284,10 @@ mod tests {
         c.line(p, Point::from_xy(20.0, 20.0), &Stroke::new(0.0, Color::BLACK));
         c.line(p, Point::from_xy(20.0, 20.0), &s.dashed(-1.0, 2.0));
         assert!(c.drawn().iter().all(|d| !matches!(d, Drawn::Arrow { .. })));
-        assert!(c.pixmap().pixels().iter().filter(|p| p.red() < 200).count() > 5, "dashed fallback drew");
+        assert!(
+            c.to_pixmap().unwrap().pixels().iter().filter(|p| p.red() < 200).count() > 5,
+            "dashed fallback drew"
+        );
     }
 
     #[test]

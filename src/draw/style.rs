@@ -61,13 +61,27 @@ impl Stroke {
         Stroke { dash: Some(Dash { on, off }), ..self }
     }
 
-    /// The tiny-skia stroke, `None` when the width is unusable. An invalid dash pattern
-    /// (negative or all-zero lengths) falls back to a solid line.
+    /// True when the width is finite and positive: anything else draws nothing.
+    #[must_use]
+    pub fn is_drawable(&self) -> bool {
+        self.width.is_finite() && self.width > 0.0
+    }
+
+    /// The dash lengths every backend draws: `None` for a solid line, and for an invalid
+    /// pattern (negative, non-finite or all-zero lengths), which falls back to solid.
+    #[must_use]
+    pub fn dash_lengths(&self) -> Option<[f32; 2]> {
+        let d = self.dash?;
+        let ok = d.on.is_finite() && d.off.is_finite() && d.on >= 0.0 && d.off >= 0.0 && d.on + d.off > 0.0;
+        ok.then_some([d.on, d.off])
+    }
+
+    /// The tiny-skia stroke, `None` when the width is unusable; butt caps, round joins.
     pub(crate) fn to_skia(self) -> Option<tiny_skia::Stroke> {
-        if !(self.width.is_finite() && self.width > 0.0) {
+        if !self.is_drawable() {
             return None;
         }
-        let dash = self.dash.and_then(|d| StrokeDash::new(vec![d.on, d.off], 0.0));
+        let dash = self.dash_lengths().and_then(|d| StrokeDash::new(d.to_vec(), 0.0));
         Some(tiny_skia::Stroke {
             width: self.width,
             line_cap: LineCap::Butt,

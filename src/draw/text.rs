@@ -15,7 +15,8 @@
 
 use tiny_skia::{Color, PathBuilder, Point, Transform};
 
-use super::canvas::{Canvas, Drawn};
+use super::canvas::Canvas;
+use super::display::{Item, PlacedGlyph, TextRun};
 use super::font::{Face, GlyphRef, font, glyph};
 use super::geom::Rect;
 use super::markup::{Node, Role, parse};
@@ -206,6 +207,8 @@ pub fn measure(markup: &str, style: &TextStyle) -> TextMetrics {
 /// A glyph placed relative to the label's baseline origin (logical units, y down).
 struct Placed {
     glyph: GlyphRef,
+    /// The character the glyph stands for.
+    ch: char,
     x: f32,
     y: f32,
     size: f32,
@@ -286,7 +289,7 @@ impl Ctx {
             if let Some(p) = prev.filter(|p| p.face == g.face) {
                 x += f.kern(p.id, g.id) * size;
             }
-            self.glyphs.push(Placed { glyph: g, x, y, size });
+            self.glyphs.push(Placed { glyph: g, ch: c, x, y, size });
             x += f.advance(g.id) * size;
             prev = Some(g);
         }
@@ -355,13 +358,13 @@ impl Canvas {
         }
         let (dx, dy) = anchor.origin_offset(&m);
         let mut pb = PathBuilder::new();
+        let mut glyphs = Vec::with_capacity(lay.glyphs.len());
         for p in &lay.glyphs {
-            font(p.glyph.face).outline(p.glyph.id, dx + p.x, dy + p.y, p.size, &mut pb);
+            let (x, y) = (dx + p.x, dy + p.y);
+            font(p.glyph.face).outline(p.glyph.id, x, y, p.size, &mut pb);
+            glyphs.push(PlacedGlyph { face: p.glyph.face, id: p.glyph.id.0, x, y, size: p.size, ch: p.ch });
         }
         let ts = Transform::from_translate(pos.x, pos.y).pre_rotate(-angle.to_degrees());
-        if let Some(path) = pb.finish() {
-            self.paint_fill(&path, style.color, ts);
-        }
         let b = anchored_box(Point::zero(), &m, anchor);
         let corners = [(b.left, b.top), (b.right, b.top), (b.left, b.bottom), (b.right, b.bottom)];
         let bounds = Rect::from_points(corners.map(|(x, y)| {
@@ -370,7 +373,16 @@ impl Canvas {
             p
         }))
         .unwrap_or(empty);
-        self.record(Drawn::Text { bounds, text: markup.to_string() });
+        let outlines = pb.finish();
+        let run = TextRun {
+            markup: markup.to_string(),
+            bounds,
+            outlines,
+            transform: ts,
+            color: style.color,
+            glyphs,
+        };
+        self.push(Item::Text(run));
         bounds
     }
 }
@@ -453,7 +465,7 @@ mod tests {
         );
         assert!((r.height() - m.width).abs() < 1e-2 && (r.width() - m.height()).abs() < 1e-2, "{r:?}");
         // Ink lands inside the box.
-        let px = c.pixmap();
+        let px = c.to_pixmap().unwrap();
         let dark = (0..px.height())
             .flat_map(|y| (0..px.width()).map(move |x| (x, y)))
             .filter(|&(x, y)| px.pixel(x, y).unwrap().red() < 128)
@@ -486,7 +498,7 @@ mod tests {
         // And they are drawn with ink.
         let mut c = Canvas::new(200.0, 40.0, 1.0, Color::WHITE).unwrap();
         c.text(Point::from_xy(5.0, 30.0), "Фонг αβθ Blinn", &S, Anchor::BASELINE_LEFT);
-        let dark = c.pixmap().pixels().iter().filter(|p| p.red() < 100).count();
+        let dark = c.to_pixmap().unwrap().pixels().iter().filter(|p| p.red() < 100).count();
         assert!(dark > 200, "{dark} dark pixels");
     }
 }

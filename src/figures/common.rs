@@ -4,9 +4,7 @@
 
 use super::{Figure, Lang, Options, Tr};
 use crate::camera::Camera;
-use crate::draw::{
-    Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, TextStyle, caption_height, measure,
-};
+use crate::draw::{Anchor, Canvas, Color, HAlign, Point, Rect, Stroke, TextStyle, caption_height, measure};
 use crate::error::{Error, Result};
 use crate::lighting::{Emitter, Light, Material, Rgb};
 use crate::render::{Layer, render, render_layers};
@@ -177,8 +175,8 @@ pub fn caption_text(figure: &Figure, lang: Lang) -> String {
 /// The built figure with its caption in a strip below.
 ///
 /// # Errors
-/// [`Error::TooLarge`] when the grown canvas cannot be allocated.
-pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Result<Pixmap> {
+/// [`Error::TooLarge`] when the grown canvas is too large.
+pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Result<Canvas> {
     let style = TextStyle::new(13.0).with_color(INK);
     let text = caption_text(figure, options.lang);
     let margin = 12.0;
@@ -186,14 +184,14 @@ pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Resu
     let strip = caption_height(&text, &style, width - 2.0 * margin) + margin;
     let mut out = canvas(width, content.height() + strip, options)?;
     let top = content.height();
-    out.draw_image(content.pixmap(), Rect::from_xywh(0.0, 0.0, width, top));
+    out.append(content);
     out.caption(
         Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin),
         &text,
         &style,
         HAlign::Left,
     );
-    Ok(out.into_pixmap())
+    Ok(out)
 }
 
 /// A canvas with two titled panels side by side, `left` and `right` logical units in size

@@ -108,13 +108,27 @@ pub struct Figure {
 }
 
 impl Figure {
-    /// The figure as an image, with the caption strip when asked.
+    /// The figure's drawing, with the caption strip when asked; its rendered panels are at
+    /// `options.scale` device pixels per logical unit.
     ///
     /// # Errors
     /// Whatever rendering its panels returns (the pixel budget at huge scales).
-    pub fn render(&self, options: &Options) -> Result<Pixmap> {
+    pub fn draw(&self, options: &Options) -> Result<Canvas> {
         let canvas = (self.build)(options)?;
-        if options.caption { common::with_caption(canvas, self, options) } else { Ok(canvas.into_pixmap()) }
+        if options.caption { common::with_caption(canvas, self, options) } else { Ok(canvas) }
+    }
+
+    /// The figure as an image, with the caption strip when asked.
+    ///
+    /// # Errors
+    /// As [`Figure::draw`], and [`Error::TooLarge`] when the image cannot be allocated.
+    pub fn render(&self, options: &Options) -> Result<Pixmap> {
+        let canvas = self.draw(options)?;
+        let (w, h) = canvas.device_size();
+        canvas.to_pixmap().ok_or_else(|| Error::TooLarge {
+            what: self.id.into(),
+            reason: format!("{w}×{h} pixels cannot be allocated"),
+        })
     }
 }
 
