@@ -53,8 +53,11 @@ pub enum Error {
         /// The codec's reason.
         message: String,
     },
+    /// Options that do not go together.
+    #[error("{0}")]
+    Usage(String),
     /// A figure id that the registry does not know.
-    #[error("unknown figure `{0}` (see `phongfig figures --list`)")]
+    #[error("no figure, or more than one, is called `{0}` (see `phongfig figures --list`)")]
     UnknownFigure(String),
 }
 

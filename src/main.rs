@@ -4,7 +4,7 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use clap::{Parser, Subcommand, ValueEnum};
-use phongfig::figures::{self, Lang};
+use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
 use phongfig::render::{layer_plan, render_layers};
 use phongfig::{Error, Scene, bench, limits, metrics, output};
@@ -26,12 +26,15 @@ enum Command {
     /// The output is written to a temporary file and renamed, so a failed run never leaves
     /// a partial image; the output folder must exist.
     Render(RenderArgs),
-    /// Regenerate the lecture's figures (by default all of them, in English, into figures/).
+    /// Regenerate the lecture's figures (by default all of them, in English, as PNG, into figures/).
     ///
-    /// Each figure is drawn from first principles: rendered panels go through the same
-    /// renderer as `phongfig render`, diagrams and plots through the drawing module. All
-    /// files are written only once every figure has been built, each to a temporary file
-    /// that is then renamed: a failed run leaves the previous figures as they were.
+    /// Each figure is drawn once from first principles — rendered panels through the same
+    /// renderer as `phongfig render`, diagrams and plots through the drawing module — and
+    /// written as PNG, SVG (text as outlines, panels as embedded PNGs) and/or PDF
+    /// (selectable text, lossless panels), side by side: figures/fig04-angular-falloff.{png,svg,pdf}.
+    /// `--sheet` writes one multi-page PDF of the figures with their captions and bookmarks
+    /// instead. All files are written only once every figure has been built, each to a
+    /// temporary file that is then renamed: a failed run leaves the previous files as they were.
     Figures(FiguresArgs),
     /// Measure speed against error of every way of computing an image.
     ///
@@ -65,9 +68,21 @@ struct FiguresArgs {
     /// Output folder (created if missing); Russian figures go to its `ru/` subfolder.
     #[arg(long, default_value = "figures")]
     out: PathBuf,
-    /// Only these figures (ids as in --list; repeat or separate by commas).
+    /// Only these figures: ids as in --list, a unique prefix (fig04) or the number (4);
+    /// repeat or separate by commas.
     #[arg(long, value_name = "ID", value_delimiter = ',')]
     only: Vec<String>,
+    /// File formats, comma-separated: png, svg, pdf, or all.
+    #[arg(long, value_enum, value_name = "FORMAT", value_delimiter = ',', default_value = "png")]
+    format: Vec<FormatArg>,
+    /// Device pixels per logical unit of the rendered panels in SVG and PDF files (and the
+    /// sheet), 0.25 to 8: 2 keeps them crisp in print.
+    #[arg(long, default_value_t = 2.0, value_parser = parse_scale)]
+    raster_scale: f32,
+    /// Write one PDF of the figures instead, a page each with its number and caption, and a
+    /// bookmark per figure (a handout); needs --lang en or ru.
+    #[arg(long, value_name = "FILE.pdf", conflicts_with_all = ["format", "caption", "out"])]
+    sheet: Option<PathBuf>,
     /// Language of the text: en, ru, or all (both).
     #[arg(long, value_enum, default_value = "en")]
     lang: LangArg,
@@ -83,6 +98,14 @@ struct FiguresArgs {
     /// Print the wall time and peak memory (VmHWM) to standard error at the end.
     #[arg(long)]
     stats: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum FormatArg {
+    Png,
+    Svg,
+    Pdf,
+    All,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -197,15 +220,32 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
         LangArg::All => &[Lang::En, Lang::Ru],
     };
     let jobs = figures::jobs(&args.only, langs, &args.out)?;
-    for lang in langs {
-        let dir = args.out.join(lang.folder());
-        std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
-    }
-    let options =
-        figures::Options { scale: args.scale, caption: args.caption, ..figures::Options::default() };
-    let encoded = figures::build(&jobs, &options)?;
-    output::write_atomically(&encoded)?;
-    for (path, _) in &encoded {
+    let files = match &args.sheet {
+        Some(path) => {
+            let [lang] = langs else {
+                return Err(Error::Usage(
+                    "--sheet makes one PDF in one language: use --lang en or --lang ru".into(),
+                ));
+            };
+            output::check_targets(std::slice::from_ref(path))?;
+            let chosen: Vec<_> = jobs.iter().map(|j| j.figure).collect();
+            vec![(path.clone(), figures::sheet(&chosen, *lang, args.raster_scale)?)]
+        }
+        None => {
+            let formats = formats(&args.format);
+            for lang in langs {
+                let dir = args.out.join(lang.folder());
+                std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+            }
+            let paths: Vec<PathBuf> = jobs.iter().flat_map(|j| formats.iter().map(|f| j.path(*f))).collect();
+            output::check_targets(&paths)?;
+            let options =
+                figures::Options { scale: args.scale, caption: args.caption, ..figures::Options::default() };
+            figures::build(&jobs, &formats, &options, args.raster_scale)?
+        }
+    };
+    output::write_atomically(&files)?;
+    for (path, _) in &files {
         println!("{}", path.display());
     }
     if args.stats {
@@ -213,11 +253,27 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
             metrics::peak_memory_kib().map_or("unknown".into(), |k| format!("{:.1} MiB", k as f64 / 1024.0));
         eprintln!(
             "stats: {} files, wall {:.4} s, peak memory {peak}",
-            encoded.len(),
+            files.len(),
             start.elapsed().as_secs_f64()
         );
     }
     Ok(())
+}
+
+/// The formats the `--format` list names, each once.
+fn formats(names: &[FormatArg]) -> Vec<Format> {
+    let mut formats: Vec<Format> = names
+        .iter()
+        .flat_map(|n| match n {
+            FormatArg::Png => vec![Format::Png],
+            FormatArg::Svg => vec![Format::Svg],
+            FormatArg::Pdf => vec![Format::Pdf],
+            FormatArg::All => Format::ALL.to_vec(),
+        })
+        .collect();
+    formats.sort();
+    formats.dedup();
+    formats
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {

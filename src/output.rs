@@ -32,6 +32,35 @@ pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
     Ok(out)
 }
 
+/// Refuses targets that cannot be written before any work is done: a folder that does not
+/// exist, a target that is a folder, a symbolic link or anything but a regular file, and a
+/// file named twice.
+///
+/// # Errors
+/// [`Error::Io`] naming the target, or its folder when that is what is missing.
+pub fn check_targets(paths: &[PathBuf]) -> Result<()> {
+    for (k, path) in paths.iter().enumerate() {
+        let fail = |path: &Path, message: &str| Error::Io {
+            path: path.to_owned(),
+            source: std::io::Error::other(message.to_owned()),
+        };
+        if paths[..k].contains(path) {
+            return Err(fail(path, "the same file is to be written twice"));
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !std::fs::metadata(dir).is_ok_and(|m| m.is_dir()) {
+            return Err(fail(dir, "the output folder does not exist"));
+        }
+        if std::fs::symlink_metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Err(fail(path, "exists and is not a regular file"));
+        }
+    }
+    Ok(())
+}
+
 /// Writes several files all or nothing: every file is first written to a temporary
 /// sibling; then each existing target is moved aside to a backup and its temporary renamed
 /// into place. If any step fails, the targets already replaced get their backups back and
@@ -41,18 +70,7 @@ pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
 /// # Errors
 /// [`Error::Io`] naming the file that failed.
 pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    for (k, (path, _)) in files.iter().enumerate() {
-        let fail = |message: &str| Error::Io {
-            path: path.clone(),
-            source: std::io::Error::other(message.to_owned()),
-        };
-        if files[..k].iter().any(|(p, _)| p == path) {
-            return Err(fail("the same file is to be written twice"));
-        }
-        if std::fs::symlink_metadata(path).is_ok_and(|m| !m.is_file()) {
-            return Err(fail("exists and is not a regular file"));
-        }
-    }
+    check_targets(&files.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>())?;
     let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
     let written = files.iter().try_for_each(|(path, bytes)| {
         let temp = temp_path(path, "tmp");

@@ -158,6 +158,22 @@ impl Canvas {
         super::raster::rasterise(self)
     }
 
+    /// The drawing as an SVG document ([`super::to_svg`]); `title` becomes its `<title>`.
+    ///
+    /// # Errors
+    /// As [`super::to_svg`].
+    pub fn to_svg(&self, title: Option<&str>) -> crate::Result<String> {
+        super::svg::to_svg(self, title)
+    }
+
+    /// The drawing as a one-page PDF ([`super::to_pdf`]); `title` goes into its metadata.
+    ///
+    /// # Errors
+    /// As [`super::to_pdf`].
+    pub fn to_pdf(&self, title: Option<&str>) -> crate::Result<Vec<u8>> {
+        super::pdf::to_pdf(self, title)
+    }
+
     /// Consumes the canvas and rasterises it ([`Canvas::to_pixmap`]).
     #[must_use]
     pub fn into_pixmap(self) -> Option<Pixmap> {

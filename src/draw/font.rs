@@ -47,7 +47,8 @@ impl Face {
         Face::SerifBoldItalic,
     ];
 
-    fn data(self) -> &'static [u8] {
+    /// The face's TrueType file, embedded in the binary.
+    pub(crate) fn data(self) -> &'static [u8] {
         match self {
             Face::SansRegular => dejavu::sans::regular(),
             Face::SansOblique => dejavu::sans::oblique(),

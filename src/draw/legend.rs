@@ -23,26 +23,28 @@ pub fn legend_strip<S: Into<Option<Stroke>> + Copy>(
     entries: &[(String, S)],
     style: &TextStyle,
 ) -> Rect {
-    let rows = legend_rows(entries, rect.width(), style);
-    let top = rect.center().y - LEGEND_ROW * rows.len() as f32 / 2.0;
-    let mut all: Option<Rect> = None;
-    for (i, row) in rows.iter().enumerate() {
-        let y = top + LEGEND_ROW * (i as f32 + 0.5);
-        let mut x = rect.center().x - row_width(entries, row, style) / 2.0;
-        for &k in row {
-            let (label, stroke) = &entries[k];
-            let start = x;
-            if let Some(stroke) = (*stroke).into() {
-                canvas.line(Point::from_xy(x, y), Point::from_xy(x + LEGEND_SAMPLE, y), &stroke);
-                x += LEGEND_SAMPLE + LEGEND_SAMPLE_GAP;
+    canvas.group("legend", |canvas| {
+        let rows = legend_rows(entries, rect.width(), style);
+        let top = rect.center().y - LEGEND_ROW * rows.len() as f32 / 2.0;
+        let mut all: Option<Rect> = None;
+        for (i, row) in rows.iter().enumerate() {
+            let y = top + LEGEND_ROW * (i as f32 + 0.5);
+            let mut x = rect.center().x - row_width(entries, row, style) / 2.0;
+            for &k in row {
+                let (label, stroke) = &entries[k];
+                let start = x;
+                if let Some(stroke) = (*stroke).into() {
+                    canvas.line(Point::from_xy(x, y), Point::from_xy(x + LEGEND_SAMPLE, y), &stroke);
+                    x += LEGEND_SAMPLE + LEGEND_SAMPLE_GAP;
+                }
+                let b = canvas.text(Point::from_xy(x, y), label, style, Anchor::MIDDLE_LEFT);
+                let b = b.union(&Rect::from_xywh(start, y, 0.0, 0.0));
+                all = Some(all.map_or(b, |a| a.union(&b)));
+                x = b.right + LEGEND_SPACING;
             }
-            let b = canvas.text(Point::from_xy(x, y), label, style, Anchor::MIDDLE_LEFT);
-            let b = b.union(&Rect::from_xywh(start, y, 0.0, 0.0));
-            all = Some(all.map_or(b, |a| a.union(&b)));
-            x = b.right + LEGEND_SPACING;
         }
-    }
-    all.unwrap_or(Rect::from_xywh(rect.center().x, rect.center().y, 0.0, 0.0))
+        all.unwrap_or(Rect::from_xywh(rect.center().x, rect.center().y, 0.0, 0.0))
+    })
 }
 
 /// The height of the rows [`legend_strip`] draws for `entries` in `width`.

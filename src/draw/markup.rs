@@ -64,6 +64,31 @@ impl Node {
     }
 }
 
+/// The characters a label shows, as plain text: scripts follow their base after `_` and
+/// `^` (`$k_a I_a$` → `k_a I_a`, `$cos^α θ$` → `cos^α θ`).
+#[must_use]
+pub fn plain_text(markup: &str) -> String {
+    fn push(nodes: &[Node], out: &mut String) {
+        for n in nodes {
+            match n {
+                Node::Run { text, .. } => out.push_str(text),
+                Node::Scripts { base, sub, sup } => {
+                    push(base, out);
+                    for (mark, script) in [('_', sub), ('^', sup)] {
+                        if !script.is_empty() {
+                            out.push(mark);
+                            push(script, out);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut out = String::new();
+    push(&parse(markup), &mut out);
+    out
+}
+
 /// Parses label markup into nodes; adjacent runs of one role are merged.
 ///
 /// Never fails; see the module docs for how bad markup is treated.
@@ -320,6 +345,13 @@ fn merge(nodes: Vec<Node>) -> Vec<Node> {
 mod tests {
     use super::Role::{MathItalic as It, MathUpright as Up, Text};
     use super::*;
+
+    #[test]
+    fn plain_text_keeps_what_is_shown() {
+        assert_eq!(plain_text("$k_a I_a$"), "k_a I_a");
+        assert_eq!(plain_text("$cos^α θ$ and $f_{\\text{att}}$"), "cos^α θ and f_att");
+        assert_eq!(plain_text("Фонг, 5 \\$"), "Фонг, 5 $");
+    }
 
     fn run(t: &str, r: Role) -> Node {
         Node::run(t, r)

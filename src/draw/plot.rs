@@ -226,90 +226,97 @@ impl Plot {
     /// Draws the grid, the frame, the ticks, the tick labels and the axis titles
     /// (the y title turned to read bottom to top).
     pub fn draw_frame(&self, canvas: &mut Canvas) {
-        let (a, s, f) = (self.area(), &self.style, &self.frame);
-        if a.is_empty() {
-            return;
-        }
-        let inside = |v: f32, lo: f32, hi: f32| v >= lo - 0.01 && v <= hi + 0.01;
-        // Grid, minor first so majors cover them.
-        for major in [false, true] {
-            let st = if major { s.grid } else { s.minor_grid };
-            for t in self.x_ticks.iter().filter(|t| t.label.is_some() == major) {
+        canvas.group("plot", |canvas| {
+            let (a, s, f) = (self.area(), &self.style, &self.frame);
+            if a.is_empty() {
+                return;
+            }
+            let inside = |v: f32, lo: f32, hi: f32| v >= lo - 0.01 && v <= hi + 0.01;
+            // Grid, minor first so majors cover them.
+            for major in [false, true] {
+                let st = if major { s.grid } else { s.minor_grid };
+                for t in self.x_ticks.iter().filter(|t| t.label.is_some() == major) {
+                    let x = f.to_canvas(t.value, 0.0).x;
+                    if inside(x, a.left, a.right) {
+                        let x = canvas.snap(x, st.width);
+                        canvas.line(Point::from_xy(x, a.top), Point::from_xy(x, a.bottom), &st);
+                    }
+                }
+                for t in self.y_ticks.iter().filter(|t| t.label.is_some() == major) {
+                    let y = f.to_canvas(1.0, t.value).y;
+                    if inside(y, a.top, a.bottom) {
+                        let y = canvas.snap(y, st.width);
+                        canvas.line(Point::from_xy(a.left, y), Point::from_xy(a.right, y), &st);
+                    }
+                }
+            }
+            let w = s.axis.width;
+            let snapped = Rect::from_ltrb(
+                canvas.snap(a.left, w),
+                canvas.snap(a.top, w),
+                canvas.snap(a.right, w),
+                canvas.snap(a.bottom, w),
+            );
+            canvas.stroke_rect(snapped, &s.axis);
+            let tick_len = |t: &Tick| if t.label.is_some() { s.tick_length } else { s.tick_length * 0.6 };
+            let label_gap = s.tick_length + s.pad;
+            let x_label_gap = self.x_label_gap();
+            for t in &self.x_ticks {
                 let x = f.to_canvas(t.value, 0.0).x;
-                if inside(x, a.left, a.right) {
-                    let x = canvas.snap(x, st.width);
-                    canvas.line(Point::from_xy(x, a.top), Point::from_xy(x, a.bottom), &st);
+                if !inside(x, a.left, a.right) {
+                    continue;
+                }
+                let xs = canvas.snap(x, w);
+                canvas.line(
+                    Point::from_xy(xs, snapped.bottom),
+                    Point::from_xy(xs, snapped.bottom + tick_len(t)),
+                    &s.axis,
+                );
+                if let Some(l) = &t.label {
+                    canvas.text(
+                        Point::from_xy(x, a.bottom + x_label_gap),
+                        l,
+                        &s.tick_text,
+                        Anchor::TOP_CENTER,
+                    );
                 }
             }
-            for t in self.y_ticks.iter().filter(|t| t.label.is_some() == major) {
+            for t in &self.y_ticks {
                 let y = f.to_canvas(1.0, t.value).y;
-                if inside(y, a.top, a.bottom) {
-                    let y = canvas.snap(y, st.width);
-                    canvas.line(Point::from_xy(a.left, y), Point::from_xy(a.right, y), &st);
+                if !inside(y, a.top, a.bottom) {
+                    continue;
+                }
+                let ys = canvas.snap(y, w);
+                canvas.line(
+                    Point::from_xy(snapped.left - tick_len(t), ys),
+                    Point::from_xy(snapped.left, ys),
+                    &s.axis,
+                );
+                if let Some(l) = &t.label {
+                    canvas.text(Point::from_xy(a.left - label_gap, y), l, &s.tick_text, Anchor::MIDDLE_RIGHT);
                 }
             }
-        }
-        let w = s.axis.width;
-        let snapped = Rect::from_ltrb(
-            canvas.snap(a.left, w),
-            canvas.snap(a.top, w),
-            canvas.snap(a.right, w),
-            canvas.snap(a.bottom, w),
-        );
-        canvas.stroke_rect(snapped, &s.axis);
-        let tick_len = |t: &Tick| if t.label.is_some() { s.tick_length } else { s.tick_length * 0.6 };
-        let label_gap = s.tick_length + s.pad;
-        let x_label_gap = self.x_label_gap();
-        for t in &self.x_ticks {
-            let x = f.to_canvas(t.value, 0.0).x;
-            if !inside(x, a.left, a.right) {
-                continue;
+            let r = self.outer;
+            if !self.x.label.is_empty() {
+                canvas.text(
+                    Point::from_xy(a.center().x, r.bottom),
+                    &self.x.label,
+                    &s.title_text,
+                    Anchor::BOTTOM_CENTER,
+                );
             }
-            let xs = canvas.snap(x, w);
-            canvas.line(
-                Point::from_xy(xs, snapped.bottom),
-                Point::from_xy(xs, snapped.bottom + tick_len(t)),
-                &s.axis,
-            );
-            if let Some(l) = &t.label {
-                canvas.text(Point::from_xy(x, a.bottom + x_label_gap), l, &s.tick_text, Anchor::TOP_CENTER);
+            if !self.y.label.is_empty() {
+                let m = measure(&self.y.label, &s.title_text);
+                let at = Point::from_xy(r.left + m.height() / 2.0, a.center().y);
+                canvas.text_rotated(
+                    at,
+                    &self.y.label,
+                    &s.title_text,
+                    Anchor::CENTER,
+                    std::f32::consts::FRAC_PI_2,
+                );
             }
-        }
-        for t in &self.y_ticks {
-            let y = f.to_canvas(1.0, t.value).y;
-            if !inside(y, a.top, a.bottom) {
-                continue;
-            }
-            let ys = canvas.snap(y, w);
-            canvas.line(
-                Point::from_xy(snapped.left - tick_len(t), ys),
-                Point::from_xy(snapped.left, ys),
-                &s.axis,
-            );
-            if let Some(l) = &t.label {
-                canvas.text(Point::from_xy(a.left - label_gap, y), l, &s.tick_text, Anchor::MIDDLE_RIGHT);
-            }
-        }
-        let r = self.outer;
-        if !self.x.label.is_empty() {
-            canvas.text(
-                Point::from_xy(a.center().x, r.bottom),
-                &self.x.label,
-                &s.title_text,
-                Anchor::BOTTOM_CENTER,
-            );
-        }
-        if !self.y.label.is_empty() {
-            let m = measure(&self.y.label, &s.title_text);
-            let at = Point::from_xy(r.left + m.height() / 2.0, a.center().y);
-            canvas.text_rotated(
-                at,
-                &self.y.label,
-                &s.title_text,
-                Anchor::CENTER,
-                std::f32::consts::FRAC_PI_2,
-            );
-        }
+        });
     }
 
     /// The rectangle curves are clipped to: the data area widened by half a stroke.
@@ -321,26 +328,31 @@ impl Plot {
     /// pixel (on a log x axis, in log space); clipped to the data area; undefined
     /// values (NaN, ∞, ≤ 0 on a log y axis) leave gaps.
     pub fn curve(&self, canvas: &mut Canvas, f: &dyn Fn(f64) -> f64, stroke: &Stroke) {
-        let fr = self.frame;
-        let map = |u: f64| {
-            let x = fr.x_at_unit(u);
-            fr.to_canvas_f64(x, f(x))
-        };
-        let clip_rect = self.clip_rect(stroke);
-        let pieces = sample(&map, clip_rect, 0.1 / f64::from(canvas.scale()));
-        self.draw_pieces(canvas, &pieces, stroke);
+        canvas.group("curve", |canvas| {
+            let fr = self.frame;
+            let map = |u: f64| {
+                let x = fr.x_at_unit(u);
+                fr.to_canvas_f64(x, f(x))
+            };
+            let clip_rect = self.clip_rect(stroke);
+            let pieces = sample(&map, clip_rect, 0.1 / f64::from(canvas.scale()));
+            self.draw_pieces(canvas, &pieces, stroke);
+        });
     }
 
     /// Draws a polyline through data points, clipped to the data area; points that
     /// cannot be shown split the line.
     pub fn polyline(&self, canvas: &mut Canvas, points: &[(f64, f64)], stroke: &Stroke) {
-        let screen: Vec<(f64, f64)> = points.iter().map(|&(x, y)| self.frame.to_canvas_f64(x, y)).collect();
-        let pieces: Vec<Vec<(f64, f64)>> = screen
-            .split(|p| !(p.0.is_finite() && p.1.is_finite()))
-            .filter(|p| p.len() >= 2)
-            .map(<[_]>::to_vec)
-            .collect();
-        self.draw_pieces(canvas, &pieces, stroke);
+        canvas.group("curve", |canvas| {
+            let screen: Vec<(f64, f64)> =
+                points.iter().map(|&(x, y)| self.frame.to_canvas_f64(x, y)).collect();
+            let pieces: Vec<Vec<(f64, f64)>> = screen
+                .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+                .filter(|p| p.len() >= 2)
+                .map(<[_]>::to_vec)
+                .collect();
+            self.draw_pieces(canvas, &pieces, stroke);
+        });
     }
 
     fn draw_pieces(&self, canvas: &mut Canvas, pieces: &[Vec<(f64, f64)>], stroke: &Stroke) {
@@ -436,48 +448,50 @@ impl Plot {
     /// Draws a boxed legend in a corner of the data area: one row per entry, a line
     /// sample in the entry's stroke followed by its label markup. Returns the box.
     pub fn legend(&self, canvas: &mut Canvas, entries: &[(&str, Stroke)], corner: Corner) -> Rect {
-        let style = &self.style.label_text;
-        let (pad, sample_len, gap, inset) = (6.0, 26.0, 8.0, 8.0);
-        if entries.is_empty() {
-            return Rect::default();
-        }
-        let ms: Vec<_> = entries.iter().map(|(l, _)| measure(l, style)).collect();
-        let asc = ms.iter().map(|m| m.ascent).fold(0.0, f32::max);
-        let desc = ms.iter().map(|m| m.descent).fold(0.0, f32::max);
-        let text_w = ms.iter().map(|m| m.width).fold(0.0, f32::max);
-        let row = (asc + desc + 3.0).max(style.size * 1.3);
-        let (w, h) = (pad * 2.0 + sample_len + gap + text_w, pad * 2.0 + row * entries.len() as f32);
-        let a = self.area();
-        let (x, y) = match corner {
-            Corner::TopLeft => (a.left + inset, a.top + inset),
-            Corner::TopRight => (a.right - inset - w, a.top + inset),
-            Corner::BottomLeft => (a.left + inset, a.bottom - inset - h),
-            Corner::BottomRight => (a.right - inset - w, a.bottom - inset - h),
-        };
-        let bx = Rect::from_xywh(x, y, w, h);
-        canvas.fill_rect(bx, Color::from_rgba8(255, 255, 255, 235));
-        let bw = 1.0;
-        let frame = Rect::from_ltrb(
-            canvas.snap(bx.left, bw),
-            canvas.snap(bx.top, bw),
-            canvas.snap(bx.right, bw),
-            canvas.snap(bx.bottom, bw),
-        );
-        canvas.stroke_rect(frame, &Stroke::new(bw, Color::from_rgba8(190, 190, 190, 255)));
-        for (i, (label, stroke)) in entries.iter().enumerate() {
-            let top = y + pad + row * i as f32;
-            let baseline = top + (row - asc - desc) / 2.0 + asc;
-            // The line sample sits at the height of a minus sign (the math axis).
-            let ly = baseline - 0.3 * style.size;
-            canvas.line(Point::from_xy(x + pad, ly), Point::from_xy(x + pad + sample_len, ly), stroke);
-            canvas.text(
-                Point::from_xy(x + pad + sample_len + gap, baseline),
-                label,
-                style,
-                Anchor::BASELINE_LEFT,
+        canvas.group("legend", |canvas| {
+            let style = &self.style.label_text;
+            let (pad, sample_len, gap, inset) = (6.0, 26.0, 8.0, 8.0);
+            if entries.is_empty() {
+                return Rect::default();
+            }
+            let ms: Vec<_> = entries.iter().map(|(l, _)| measure(l, style)).collect();
+            let asc = ms.iter().map(|m| m.ascent).fold(0.0, f32::max);
+            let desc = ms.iter().map(|m| m.descent).fold(0.0, f32::max);
+            let text_w = ms.iter().map(|m| m.width).fold(0.0, f32::max);
+            let row = (asc + desc + 3.0).max(style.size * 1.3);
+            let (w, h) = (pad * 2.0 + sample_len + gap + text_w, pad * 2.0 + row * entries.len() as f32);
+            let a = self.area();
+            let (x, y) = match corner {
+                Corner::TopLeft => (a.left + inset, a.top + inset),
+                Corner::TopRight => (a.right - inset - w, a.top + inset),
+                Corner::BottomLeft => (a.left + inset, a.bottom - inset - h),
+                Corner::BottomRight => (a.right - inset - w, a.bottom - inset - h),
+            };
+            let bx = Rect::from_xywh(x, y, w, h);
+            canvas.fill_rect(bx, Color::from_rgba8(255, 255, 255, 235));
+            let bw = 1.0;
+            let frame = Rect::from_ltrb(
+                canvas.snap(bx.left, bw),
+                canvas.snap(bx.top, bw),
+                canvas.snap(bx.right, bw),
+                canvas.snap(bx.bottom, bw),
             );
-        }
-        bx
+            canvas.stroke_rect(frame, &Stroke::new(bw, Color::from_rgba8(190, 190, 190, 255)));
+            for (i, (label, stroke)) in entries.iter().enumerate() {
+                let top = y + pad + row * i as f32;
+                let baseline = top + (row - asc - desc) / 2.0 + asc;
+                // The line sample sits at the height of a minus sign (the math axis).
+                let ly = baseline - 0.3 * style.size;
+                canvas.line(Point::from_xy(x + pad, ly), Point::from_xy(x + pad + sample_len, ly), stroke);
+                canvas.text(
+                    Point::from_xy(x + pad + sample_len + gap, baseline),
+                    label,
+                    style,
+                    Anchor::BASELINE_LEFT,
+                );
+            }
+            bx
+        })
     }
 }
 

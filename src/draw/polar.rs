@@ -165,94 +165,102 @@ impl PolarPlot {
     /// Draws rings at nice radii, spokes every 15°, the outer ring and sector edges,
     /// degree labels every 30° outside the ring and radius labels along the first edge.
     pub fn draw_frame(&self, canvas: &mut Canvas) {
-        if !self.valid() {
-            return;
-        }
-        let s = &self.style;
-        let (t0, t1) = self.theta;
-        let (a0, a1) = (t0 as f32, t1 as f32);
-        let c = self.center;
-        let rings = nice_ticks(0.0, self.r_max, 4);
-        for &r in rings.major.iter().filter(|&&r| r > 0.0 && r < self.r_max * (1.0 - 1e-9)) {
-            canvas.arc(c, (r / self.r_max) as f32 * self.radius, a0, a1, &s.grid);
-        }
-        let k0 = (t0.to_degrees() / 15.0 - 1e-9).ceil() as i64;
-        let k1 = (t1.to_degrees() / 15.0 + 1e-9).floor() as i64;
-        // At most one turn of spokes (also when huge angles have lost their precision).
-        let k1 = k1.min(k0.saturating_add(if self.full_turn() { 23 } else { 24 }));
-        for k in k0..=k1 {
-            let theta = (k as f64 * 15.0).to_radians();
-            let edge = !self.full_turn()
-                && (k == k0 && (theta - t0).abs() < 1e-6 || k == k1 && (theta - t1).abs() < 1e-6);
-            let tip = self.to_canvas(theta, self.r_max);
-            if !edge {
-                canvas.line(c, tip, &s.grid);
+        canvas.group("plot", |canvas| {
+            if !self.valid() {
+                return;
             }
-            if k % 2 == 0 {
-                let label = self.label(theta);
-                let m = measure(&label, &s.tick_text);
-                let at = place_outside(c, dir(theta as f32), self.radius + s.pad, &m);
-                canvas.text(at, &label, &s.tick_text, Anchor::CENTER);
+            let s = &self.style;
+            let (t0, t1) = self.theta;
+            let (a0, a1) = (t0 as f32, t1 as f32);
+            let c = self.center;
+            let rings = nice_ticks(0.0, self.r_max, 4);
+            for &r in rings.major.iter().filter(|&&r| r > 0.0 && r < self.r_max * (1.0 - 1e-9)) {
+                canvas.arc(c, (r / self.r_max) as f32 * self.radius, a0, a1, &s.grid);
             }
-        }
-        let mut pb = PathBuilder::new();
-        if self.full_turn() {
-            push_arc(&mut pb, c, self.radius, a0, a1, true);
-        } else {
-            pb.move_to(c.x, c.y);
-            push_arc(&mut pb, c, self.radius, a0, a1, false);
-            pb.close();
-        }
-        if let Some(path) = pb.finish() {
-            canvas.stroke_path(&path, &s.axis);
-        }
-        // Radius labels beside the first edge, on the side away from the sector; the
-        // outermost is pulled in along the edge so that it ends inside the ring, clear of
-        // the degree label beyond the ring's end.
-        let out = dir(a0 - std::f32::consts::FRAC_PI_2);
-        let along = dir(a0);
-        for &r in rings.major.iter().filter(|&&r| r > 0.0) {
-            let text = format_tick(r, rings.step);
-            let m = measure(&text, &s.tick_text);
-            let mut d = (r / self.r_max) as f32 * self.radius;
-            if r >= self.r_max * (1.0 - 1e-9) {
-                let half_extent = 0.5 * (along.x.abs() * m.width + along.y.abs() * (m.ascent + m.descent));
-                d -= half_extent + 3.0;
+            let k0 = (t0.to_degrees() / 15.0 - 1e-9).ceil() as i64;
+            let k1 = (t1.to_degrees() / 15.0 + 1e-9).floor() as i64;
+            // At most one turn of spokes (also when huge angles have lost their precision).
+            let k1 = k1.min(k0.saturating_add(if self.full_turn() { 23 } else { 24 }));
+            for k in k0..=k1 {
+                let theta = (k as f64 * 15.0).to_radians();
+                let edge = !self.full_turn()
+                    && (k == k0 && (theta - t0).abs() < 1e-6 || k == k1 && (theta - t1).abs() < 1e-6);
+                let tip = self.to_canvas(theta, self.r_max);
+                if !edge {
+                    canvas.line(c, tip, &s.grid);
+                }
+                if k % 2 == 0 {
+                    let label = self.label(theta);
+                    let m = measure(&label, &s.tick_text);
+                    let at = place_outside(c, dir(theta as f32), self.radius + s.pad, &m);
+                    canvas.text(at, &label, &s.tick_text, Anchor::CENTER);
+                }
             }
-            let on_edge = Point::from_xy(c.x + along.x * d, c.y + along.y * d);
-            canvas.text(place_outside(on_edge, out, s.pad, &m), &text, &s.tick_text, Anchor::CENTER);
-        }
+            let mut pb = PathBuilder::new();
+            if self.full_turn() {
+                push_arc(&mut pb, c, self.radius, a0, a1, true);
+            } else {
+                pb.move_to(c.x, c.y);
+                push_arc(&mut pb, c, self.radius, a0, a1, false);
+                pb.close();
+            }
+            if let Some(path) = pb.finish() {
+                canvas.stroke_path(&path, &s.axis);
+            }
+            // Radius labels beside the first edge, on the side away from the sector; the
+            // outermost is pulled in along the edge so that it ends inside the ring, clear of
+            // the degree label beyond the ring's end.
+            let out = dir(a0 - std::f32::consts::FRAC_PI_2);
+            let along = dir(a0);
+            for &r in rings.major.iter().filter(|&&r| r > 0.0) {
+                let text = format_tick(r, rings.step);
+                let m = measure(&text, &s.tick_text);
+                let mut d = (r / self.r_max) as f32 * self.radius;
+                if r >= self.r_max * (1.0 - 1e-9) {
+                    let half_extent =
+                        0.5 * (along.x.abs() * m.width + along.y.abs() * (m.ascent + m.descent));
+                    d -= half_extent + 3.0;
+                }
+                let on_edge = Point::from_xy(c.x + along.x * d, c.y + along.y * d);
+                canvas.text(place_outside(on_edge, out, s.pad, &m), &text, &s.tick_text, Anchor::CENTER);
+            }
+        });
     }
 
     /// Draws `r = f(θ)` across the sector, sampled adaptively to within 0.1 device
     /// pixel and clipped to the sector (values beyond `r_max` are cut, not drawn over
     /// the labels); undefined values leave gaps.
     pub fn curve(&self, canvas: &mut Canvas, f: &dyn Fn(f64) -> f64, stroke: &Stroke) {
-        if !self.valid() {
-            return;
-        }
-        let (t0, t1) = self.theta;
-        let map = |u: f64| {
-            let theta = t0 + u * (t1 - t0);
-            self.to_canvas_f64(theta, f(theta))
-        };
-        let bound = Rect::from_center(self.center, 2.0 * self.radius, 2.0 * self.radius).outset(stroke.width);
-        let pieces = sample(&map, bound, 0.1 / f64::from(canvas.scale()));
-        self.draw_pieces(canvas, &pieces, stroke);
+        canvas.group("curve", |canvas| {
+            if !self.valid() {
+                return;
+            }
+            let (t0, t1) = self.theta;
+            let map = |u: f64| {
+                let theta = t0 + u * (t1 - t0);
+                self.to_canvas_f64(theta, f(theta))
+            };
+            let bound =
+                Rect::from_center(self.center, 2.0 * self.radius, 2.0 * self.radius).outset(stroke.width);
+            let pieces = sample(&map, bound, 0.1 / f64::from(canvas.scale()));
+            self.draw_pieces(canvas, &pieces, stroke);
+        });
     }
 
     /// Draws a polyline through `(θ, r)` points, clipped to the sector.
     pub fn polyline(&self, canvas: &mut Canvas, points: &[(f64, f64)], stroke: &Stroke) {
-        if !self.valid() {
-            return;
-        }
-        let screen: Vec<(f64, f64)> = points.iter().map(|&(t, r)| self.to_canvas_f64(t, r)).collect();
-        let pieces: Vec<Vec<(f64, f64)>> = screen
-            .split(|p| !(p.0.is_finite() && p.1.is_finite()))
-            .filter(|p| p.len() >= 2)
-            .map(<[_]>::to_vec)
-            .collect();
-        self.draw_pieces(canvas, &pieces, stroke);
+        canvas.group("curve", |canvas| {
+            if !self.valid() {
+                return;
+            }
+            let screen: Vec<(f64, f64)> = points.iter().map(|&(t, r)| self.to_canvas_f64(t, r)).collect();
+            let pieces: Vec<Vec<(f64, f64)>> = screen
+                .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+                .filter(|p| p.len() >= 2)
+                .map(<[_]>::to_vec)
+                .collect();
+            self.draw_pieces(canvas, &pieces, stroke);
+        });
     }
 
     fn draw_pieces(&self, canvas: &mut Canvas, pieces: &[Vec<(f64, f64)>], stroke: &Stroke) {

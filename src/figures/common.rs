@@ -92,7 +92,7 @@ pub fn draw_render(
     options: &Options,
 ) -> Result<()> {
     let image = render(&sized(scene, rect, samples, options))?;
-    canvas.draw_image(&image, rect);
+    canvas.group("panel", |c| c.draw_image(&image, rect));
     Ok(())
 }
 
@@ -110,7 +110,7 @@ pub fn draw_layers(
 ) -> Result<()> {
     for &(layer, rect) in panels {
         let images = render_layers(&sized(scene, rect, samples, options), &[layer])?;
-        canvas.draw_image(&images[0], rect);
+        canvas.group("panel", |c| c.draw_image(&images[0], rect));
     }
     Ok(())
 }
@@ -185,12 +185,8 @@ pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Resu
     let mut out = canvas(width, content.height() + strip, options)?;
     let top = content.height();
     out.append(content);
-    out.caption(
-        Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin),
-        &text,
-        &style,
-        HAlign::Left,
-    );
+    let rect = Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin);
+    out.group("caption", |c| c.caption(rect, &text, &style, HAlign::Left));
     Ok(out)
 }
 

@@ -161,7 +161,7 @@ pub fn shade_panel(
 ) -> Result<Pixmap> {
     panel_title(c, title, panel.title, options);
     let pixels = render(&common::sized(&scene(panel.shading), image, SAMPLES, options))?;
-    c.draw_image(&pixels, image);
+    c.group("panel", |c| c.draw_image(&pixels, image));
     let note = Rect::from_xywh(image.left, image.bottom + 2.0, image.width(), NOTE_H - 2.0);
     c.caption(note, panel.note.get(options.lang), &note_style(), HAlign::Center);
     Ok(pixels)

@@ -308,7 +308,7 @@ fn build(options: &Options) -> Result<Canvas> {
             let background =
                 (col < SPHERE_ALPHAS.len()).then(|| encode_rgb(scene.background, scene.image.encoding));
             let image = render(&common::sized(&scene, rect, 1, options))?;
-            c.draw_image(&image, rect);
+            c.group("panel", |c| c.draw_image(&image, rect));
             if col == SPHERE_ALPHAS.len() {
                 plane_overlay(&mut c, &scene, rect, row == 0, options);
             }

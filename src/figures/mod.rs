@@ -21,11 +21,12 @@ mod fig11_terms_no_ambient;
 mod fig12_flat_vs_phong;
 mod fig13_halfway_vector;
 mod fig14_phong_vs_blinn;
+mod make;
 
 use crate::draw::{Canvas, Pixmap};
 use crate::error::{Error, Result};
-use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+
+pub use make::{Format, Job, Timing, build, jobs, sheet, time_builds};
 
 /// Language of a figure's text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -155,23 +156,23 @@ pub fn registry() -> &'static [Figure] {
     REGISTRY
 }
 
-/// The figure with this id.
+/// The figure `name` names: its id (`fig04-angular-falloff`), a prefix of one id only
+/// (`fig04`, `fig04-ang`), or its number (`4`, `04`).
 ///
 /// # Errors
-/// [`Error::UnknownFigure`] for an id the registry does not have.
-pub fn find(id: &str) -> Result<&'static Figure> {
-    REGISTRY.iter().find(|f| f.id == id).ok_or_else(|| Error::UnknownFigure(id.to_owned()))
-}
-
-/// One figure to make: which, in which language, and the file it goes to.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Job {
-    /// The figure.
-    pub figure: &'static Figure,
-    /// Its language.
-    pub lang: Lang,
-    /// `out/ID.png`, or `out/ru/ID.png` for Russian.
-    pub path: PathBuf,
+/// [`Error::UnknownFigure`] for a name that names no figure, or more than one.
+pub fn find(name: &str) -> Result<&'static Figure> {
+    if let Some(f) = REGISTRY.iter().find(|f| f.id == name) {
+        return Ok(f);
+    }
+    if let Ok(n) = name.parse::<u32>() {
+        return REGISTRY.iter().find(|f| f.number == n).ok_or_else(|| Error::UnknownFigure(name.to_owned()));
+    }
+    let mut matching = REGISTRY.iter().filter(|f| !name.is_empty() && f.id.starts_with(name));
+    match (matching.next(), matching.next()) {
+        (Some(f), None) => Ok(f),
+        _ => Err(Error::UnknownFigure(name.to_owned())),
+    }
 }
 
 impl std::fmt::Debug for Figure {
@@ -184,72 +185,4 @@ impl PartialEq for Figure {
     fn eq(&self, other: &Figure) -> bool {
         self.id == other.id
     }
-}
-
-/// The figures `only` names (every figure when it is empty; each once, in the order
-/// given), in each of `langs`, with their files under `out`.
-///
-/// # Errors
-/// [`Error::UnknownFigure`] for an id the registry does not have.
-pub fn jobs(only: &[String], langs: &[Lang], out: &Path) -> Result<Vec<Job>> {
-    let mut chosen: Vec<&'static Figure> =
-        if only.is_empty() { REGISTRY.iter().collect() } else { Vec::new() };
-    for id in only {
-        let f = find(id)?;
-        if !chosen.iter().any(|c| c.id == f.id) {
-            chosen.push(f);
-        }
-    }
-    let job = |lang: Lang, figure: &'static Figure| Job {
-        figure,
-        lang,
-        path: out.join(lang.folder()).join(format!("{}.png", figure.id)),
-    };
-    Ok(langs.iter().flat_map(|&lang| chosen.iter().map(move |&f| job(lang, f))).collect())
-}
-
-/// Builds every job's figure and PNG-encodes it as soon as it is drawn, in parallel, so
-/// only PNG bytes are kept whatever the scale; nothing is written. `options.lang` is
-/// replaced by each job's language.
-///
-/// # Errors
-/// The first figure that fails to build (the pixel budget at huge scales).
-pub fn build(jobs: &[Job], options: &Options) -> Result<Vec<(PathBuf, Vec<u8>)>> {
-    jobs.par_iter()
-        .map(|job| {
-            let image = job.figure.render(&Options { lang: job.lang, ..*options })?;
-            Ok((job.path.clone(), crate::output::encode_png(&image)?))
-        })
-        .collect()
-}
-
-/// How long [`build`] takes for every English figure and the memory it peaks at.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Timing {
-    /// Median wall time, seconds.
-    pub wall: f64,
-    /// Largest peak resident memory of the process during a run, MiB (`None` where it
-    /// cannot be read).
-    pub peak_mib: Option<f64>,
-}
-
-/// Times [`build`] of every English figure `runs` times in this process (each figure
-/// built and PNG-encoded, not written), resetting the process's peak memory before each
-/// run.
-///
-/// # Errors
-/// As [`build`].
-pub fn time_builds(runs: usize) -> Result<Timing> {
-    let jobs = jobs(&[], &[Lang::En], Path::new(""))?;
-    let (mut walls, mut peak) = (Vec::with_capacity(runs), None::<u64>);
-    for _ in 0..runs.max(1) {
-        let reset = crate::metrics::reset_peak_memory();
-        let start = std::time::Instant::now();
-        std::hint::black_box(build(&jobs, &Options::default())?);
-        walls.push(start.elapsed().as_secs_f64());
-        let now = crate::metrics::peak_memory_kib().filter(|_| reset);
-        peak = peak.max(now);
-    }
-    walls.sort_by(f64::total_cmp);
-    Ok(Timing { wall: walls[walls.len() / 2], peak_mib: peak.map(|k| k as f64 / 1024.0) })
 }
