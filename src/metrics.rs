@@ -38,6 +38,74 @@ pub fn error8(a: &[u8], b: &[u8], mask: Option<&[bool]>) -> Error8 {
     }
 }
 
+/// How two RGBA8 images of one size differ, pixel by pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    /// Pixels compared (width × height).
+    pub pixels: usize,
+    /// Pixels with a channel (alpha included) off by more than the tolerance.
+    pub differing: usize,
+    /// The largest channel difference, levels.
+    pub max: u8,
+    /// RMS over every channel, levels.
+    pub rms: f64,
+}
+
+impl Comparison {
+    /// The share of pixels that differ, 0 … 1.
+    #[must_use]
+    pub fn share(&self) -> f64 {
+        if self.pixels == 0 { 0.0 } else { self.differing as f64 / self.pixels as f64 }
+    }
+
+    /// True when at most `max_share` of the pixels differ.
+    #[must_use]
+    pub fn passes(&self, max_share: f64) -> bool {
+        self.share() <= max_share
+    }
+}
+
+/// Compares `actual` with `expected`, a pixel differing where a channel is off by more
+/// than `tolerance` levels; `None` when their sizes differ.
+#[must_use]
+pub fn compare(expected: &image::RgbaImage, actual: &image::RgbaImage, tolerance: u8) -> Option<Comparison> {
+    if expected.dimensions() != actual.dimensions() {
+        return None;
+    }
+    let mut c = Comparison { pixels: 0, differing: 0, max: 0, rms: 0.0 };
+    let mut sum = 0.0;
+    for (e, a) in expected.pixels().zip(actual.pixels()) {
+        let mut worst = 0;
+        for (x, y) in e.0.iter().zip(a.0) {
+            let d = x.abs_diff(y);
+            worst = worst.max(d);
+            sum += f64::from(d) * f64::from(d);
+        }
+        c.pixels += 1;
+        c.max = c.max.max(worst);
+        c.differing += usize::from(worst > tolerance);
+    }
+    c.rms = if c.pixels == 0 { 0.0 } else { (sum / (4 * c.pixels) as f64).sqrt() };
+    Some(c)
+}
+
+/// expected | difference ×8 (white where equal) | actual, side by side, at the size of
+/// `actual` (parts of `expected` outside it are cut, missing parts left white).
+#[must_use]
+pub fn diff_strip(expected: &image::RgbaImage, actual: &image::RgbaImage) -> image::RgbaImage {
+    let (w, h) = actual.dimensions();
+    let mut out = image::RgbaImage::from_pixel(3 * w, h, image::Rgba([255, 255, 255, 255]));
+    for (x, y, a) in actual.enumerate_pixels() {
+        out.put_pixel(2 * w + x, y, *a);
+        if let Some(e) = expected.get_pixel_checked(x, y) {
+            out.put_pixel(x, y, *e);
+            let d = |k: usize| 255 - (e.0[k].abs_diff(a.0[k]).saturating_mul(8));
+            out.put_pixel(w + x, y, image::Rgba([d(0), d(1), d(2), 255]));
+        }
+    }
+    out
+}
+
 /// This process's peak resident memory (VmHWM) in KiB, where `/proc` has it (Linux).
 #[must_use]
 pub fn peak_memory_kib() -> Option<u64> {
@@ -65,6 +133,30 @@ mod tests {
         assert!((e.rms - (4.0f64 / 6.0).sqrt()).abs() < 1e-12);
         assert!((e.differing - 0.5).abs() < 1e-12);
         assert_eq!(error8(&a, &b, Some(&[false, true])).max, 0);
+    }
+
+    #[test]
+    fn compare_counts_pixels_over_the_tolerance() {
+        let base =
+            image::RgbaImage::from_fn(100, 100, |x, y| image::Rgba([(x * 2) as u8, (y * 2) as u8, 90, 255]));
+        let same = compare(&base, &base, 2).unwrap();
+        assert_eq!((same.differing, same.max, same.rms), (0, 0, 0.0));
+        let mut small = base.clone();
+        small.get_pixel_mut(3, 3).0[0] += 2; // within tolerance
+        assert_eq!(compare(&base, &small, 2).unwrap().differing, 0);
+        let mut changed = base.clone();
+        for x in 0..10 {
+            changed.get_pixel_mut(x, 50).0[1] ^= 0x40; // 10 pixels = 0.1 %
+        }
+        let c = compare(&base, &changed, 2).unwrap();
+        assert_eq!((c.differing, c.max), (10, 64));
+        // RMS over 4 × 10⁴ channels of which 10 are off by 64.
+        assert!((c.rms - (10.0 * 64.0f64 * 64.0 / 40_000.0).sqrt()).abs() < 1e-12);
+        assert!(c.passes(0.001) && !c.passes(0.0005));
+        assert!(compare(&base, &image::RgbaImage::new(100, 99), 2).is_none());
+        let strip = diff_strip(&base, &changed);
+        assert_eq!(strip.dimensions(), (300, 100));
+        assert_eq!(strip.get_pixel(100, 50).0, [255, 0, 255, 255], "green off by 64, ×8 saturates");
     }
 
     #[test]

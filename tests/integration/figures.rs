@@ -13,6 +13,7 @@
 
 use crate::support::root;
 use phongfig::figures::{Lang, Options, registry};
+use phongfig::metrics::{compare, diff_strip};
 use phongfig::output::encode_png;
 use std::path::PathBuf;
 
@@ -20,50 +21,6 @@ use std::path::PathBuf;
 pub const CHANNEL_TOLERANCE: u8 = 2;
 /// Share of differing pixels above which a figure fails.
 pub const MAX_DIFFERING_SHARE: f64 = 0.0005;
-
-/// The outcome of comparing two RGBA images.
-#[derive(Debug, PartialEq)]
-pub struct Comparison {
-    pub differing: usize,
-    pub pixels: usize,
-    pub max_channel_diff: u8,
-}
-
-impl Comparison {
-    pub fn passes(&self) -> bool {
-        (self.differing as f64) <= MAX_DIFFERING_SHARE * self.pixels as f64
-    }
-}
-
-/// Compares `actual` with `expected`; `None` when their sizes differ.
-pub fn compare(expected: &image::RgbaImage, actual: &image::RgbaImage) -> Option<Comparison> {
-    if expected.dimensions() != actual.dimensions() {
-        return None;
-    }
-    let mut c = Comparison { differing: 0, pixels: 0, max_channel_diff: 0 };
-    for (e, a) in expected.pixels().zip(actual.pixels()) {
-        let d = e.0.iter().zip(a.0).map(|(x, y)| x.abs_diff(y)).max().unwrap();
-        c.pixels += 1;
-        c.max_channel_diff = c.max_channel_diff.max(d);
-        c.differing += usize::from(d > CHANNEL_TOLERANCE);
-    }
-    Some(c)
-}
-
-/// expected | difference ×8 | actual, side by side.
-fn diff_strip(expected: &image::RgbaImage, actual: &image::RgbaImage) -> image::RgbaImage {
-    let (w, h) = actual.dimensions();
-    let mut out = image::RgbaImage::from_pixel(3 * w, h, image::Rgba([255, 255, 255, 255]));
-    for (x, y, a) in actual.enumerate_pixels() {
-        out.put_pixel(2 * w + x, y, *a);
-        if let Some(e) = expected.get_pixel_checked(x, y) {
-            out.put_pixel(x, y, *e);
-            let d = |k: usize| 255 - (e.0[k].abs_diff(a.0[k]).saturating_mul(8));
-            out.put_pixel(w + x, y, image::Rgba([d(0), d(1), d(2), 255]));
-        }
-    }
-    out
-}
 
 fn check(lang: Lang, sub: &str) {
     let bless = std::env::var_os("PHONGFIG_BLESS").is_some();
@@ -86,8 +43,8 @@ fn check(lang: Lang, sub: &str) {
             failures.push(format!("{}: no reference (bless with PHONGFIG_BLESS=1)", reference.display()));
             continue;
         };
-        let verdict = compare(&expected, &actual);
-        if verdict.as_ref().is_some_and(Comparison::passes) {
+        let verdict = compare(&expected, &actual, CHANNEL_TOLERANCE);
+        if verdict.is_some_and(|c| c.passes(MAX_DIFFERING_SHARE)) {
             continue;
         }
         std::fs::create_dir_all(&out_dir).unwrap();
@@ -116,24 +73,6 @@ fn english_figures_match_their_references() {
 #[test]
 fn russian_figures_match_their_references() {
     check(Lang::Ru, "ru");
-}
-
-#[test]
-fn the_comparison_fails_when_a_figure_changes() {
-    let base =
-        image::RgbaImage::from_fn(100, 100, |x, y| image::Rgba([(x * 2) as u8, (y * 2) as u8, 90, 255]));
-    assert!(compare(&base, &base).unwrap().passes());
-    let mut small = base.clone();
-    small.get_pixel_mut(3, 3).0[0] += 2; // within tolerance
-    assert!(compare(&base, &small).unwrap().passes());
-    let mut changed = base.clone();
-    for x in 0..10 {
-        changed.get_pixel_mut(x, 50).0[1] ^= 0x40; // 10 pixels = 0.1 %
-    }
-    let c = compare(&base, &changed).unwrap();
-    assert_eq!(c.differing, 10);
-    assert!(!c.passes());
-    assert!(compare(&base, &image::RgbaImage::new(100, 99)).is_none());
 }
 
 #[test]

@@ -8,3 +8,4 @@ mod figures;
 mod properties;
 mod regressions;
 mod support;
+mod vector;
