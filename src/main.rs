@@ -4,12 +4,15 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use clap::{Parser, Subcommand, ValueEnum};
+use phongfig::draw::markup::plain_text;
 use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
 use phongfig::render::{layer_plan, render_layers};
 use phongfig::{Error, Scene, bench, limits, metrics, output};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Parser)]
 #[command(name = "phongfig", version, about = "Phong and Blinn-Phong lighting from first principles: render scene files and regenerate the lecture's figures", long_about = None)]
@@ -86,13 +89,14 @@ struct FiguresArgs {
     /// Language of the text: en, ru, or all (both).
     #[arg(long, value_enum, default_value = "en")]
     lang: LangArg,
-    /// Device pixels per logical unit, 0.25 to 8: 2 for HiDPI screens or print.
+    /// Device pixels per logical unit of PNG files, 0.25 to 8: 2 for HiDPI screens.
     #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
     scale: f32,
     /// Add the lecture's caption below each figure.
     #[arg(long)]
     caption: bool,
-    /// List the figures (id, number, caption, what cannot be computed) and exit.
+    /// List the formats and the figures (id, number, caption in --lang, what cannot be
+    /// computed) and exit.
     #[arg(long)]
     list: bool,
     /// Print the wall time and peak memory (VmHWM) to standard error at the end.
@@ -154,6 +158,29 @@ enum ModelArg {
     BlinnPhong,
 }
 
+/// Standard output or error; a reader that went away (EPIPE: `phongfig figures --list |
+/// head`) ends the printing quietly, as in other Unix tools, while the work and the files
+/// it owes go on.
+fn write_to(stream: &mut dyn Write, gone: &AtomicBool, args: std::fmt::Arguments) {
+    if !gone.load(Ordering::Relaxed) && stream.write_fmt(args).is_err() {
+        // Any failure to print (EPIPE above all) is final for this stream.
+        gone.store(true, Ordering::Relaxed);
+    }
+}
+
+static STDOUT_GONE: AtomicBool = AtomicBool::new(false);
+static STDERR_GONE: AtomicBool = AtomicBool::new(false);
+
+macro_rules! out {
+    ($($t:tt)*) => { write_to(&mut std::io::stdout().lock(), &STDOUT_GONE, format_args!($($t)*)) };
+}
+macro_rules! outln {
+    ($($t:tt)*) => { out!("{}\n", format_args!($($t)*)) };
+}
+macro_rules! errln {
+    ($($t:tt)*) => { write_to(&mut std::io::stderr().lock(), &STDERR_GONE, format_args!("{}\n", format_args!($($t)*))) };
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -164,7 +191,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             ExitCode::FAILURE
         }
     }
@@ -203,22 +230,31 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
 
 fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
     let start = std::time::Instant::now();
-    if args.list {
-        for f in figures::registry() {
-            let status = match f.not_computed {
-                None => "computed".to_owned(),
-                Some(note) => format!("partly computed: {}", note.en),
-            };
-            let caption = f.caption.en.replace('$', "");
-            println!("{:<28} fig. {:>2}  {status}\n    {caption}", f.id, f.number);
-        }
-        return Ok(());
-    }
     let langs: &[Lang] = match args.lang {
         LangArg::En => &[Lang::En],
         LangArg::Ru => &[Lang::Ru],
         LangArg::All => &[Lang::En, Lang::Ru],
     };
+    if args.list {
+        outln!(
+            "Formats: png, svg, pdf (--format, comma-separated, or all); one PDF of them all with --sheet.\n"
+        );
+        for f in figures::registry() {
+            for &lang in langs {
+                let status = match f.not_computed {
+                    None => "computed".to_owned(),
+                    Some(note) => format!("partly computed: {}", plain_text(note.get(lang))),
+                };
+                outln!(
+                    "{:<28} fig. {:>2}  {status}\n    {}",
+                    f.id,
+                    f.number,
+                    plain_text(f.caption.get(lang))
+                );
+            }
+        }
+        return Ok(());
+    }
     let jobs = figures::jobs(&args.only, langs, &args.out)?;
     let files = match &args.sheet {
         Some(path) => {
@@ -246,12 +282,12 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
     };
     output::write_atomically(&files)?;
     for (path, _) in &files {
-        println!("{}", path.display());
+        outln!("{}", path.display());
     }
     if args.stats {
         let peak =
             metrics::peak_memory_kib().map_or("unknown".into(), |k| format!("{:.1} MiB", k as f64 / 1024.0));
-        eprintln!(
+        errln!(
             "stats: {} files, wall {:.4} s, peak memory {peak}",
             files.len(),
             start.elapsed().as_secs_f64()
@@ -281,21 +317,23 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let machine = bench::machine();
     // Figures first, while the process holds little else, so the peak memory is theirs.
     let timing = if args.figure_runs > 0 { Some(figures::time_builds(args.figure_runs)?) } else { None };
-    let (rows, self_error) = bench::run(&options, |what| eprintln!("bench: {what}"))?;
-    println!(
+    let (rows, self_error) = bench::run(&options, |what| errln!("bench: {what}"))?;
+    outln!(
         "Machine: {machine}. Sphere scene {0}×{0}, reference {1}×{1} samples per pixel with exact silhouette coverage.",
-        options.size, options.reference_samples
+        options.size,
+        options.reference_samples
     );
-    println!(
+    outln!(
         "Reference self-check: it differs from a {0}×{0}-sample reference by at most {self_error:.3} levels (before rounding).\n",
         options.reference_samples * 3 / 2
     );
-    print!("{}", bench::table(&rows));
+    out!("{}", bench::table(&rows));
     if let Some(t) = timing {
         let peak = t.peak_mib.map_or("unknown".into(), |m| format!("{m:.1} MiB"));
-        println!(
+        outln!(
             "\nAll figures (English), built and PNG-encoded in this process: median wall {:.3} s, peak memory {peak}, over {} runs.",
-            t.wall, args.figure_runs
+            t.wall,
+            args.figure_runs
         );
     }
     let title = format!("Speed against error — {machine}{}", if args.quick { " (quick)" } else { "" });
@@ -311,6 +349,6 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_owned(), source })?;
     }
     output::save_png(&plot, &path)?;
-    eprintln!("bench: plot written to {}", path.display());
+    errln!("bench: plot written to {}", path.display());
     Ok(())
 }

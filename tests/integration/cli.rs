@@ -203,3 +203,46 @@ fn a_failed_figures_run_keeps_the_previous_figures() {
     let o = phongfig(&["figures", "--only", "fig04-angular-falloff,fig04-angular-falloff", "--out", out]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// Runs `phongfig` with standard output a pipe whose reader is already gone (EPIPE on the
+/// first write, as in `phongfig figures --list | head -0`).
+fn with_closed_stdout(args: &[&str]) -> std::process::Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    std::process::Command::new(env!("CARGO_BIN_EXE_phongfig"))
+        .args(args)
+        .current_dir(crate::support::root())
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly_and_the_files_are_still_written() {
+    let o = with_closed_stdout(&["figures", "--list", "--lang", "all"]);
+    assert!(o.status.success(), "{:?}: {}", o.status, stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    let dir = Scratch::new("epipe");
+    let o = with_closed_stdout(&["figures", "--only", "4,13", "--out", dir.0.to_str().unwrap()]);
+    assert!(o.status.success() && stderr(&o).is_empty(), "{:?}: {}", o.status, stderr(&o));
+    assert_eq!(dir.files(), ["fig04-angular-falloff.png", "fig13-halfway-vector.png"]);
+}
+
+#[test]
+fn figures_are_found_by_number_or_unique_prefix_and_listed_in_the_language_asked() {
+    let dir = Scratch::new("figs-names");
+    let out = dir.0.to_str().unwrap();
+    let o = phongfig(&["figures", "--only", "4,fig13,fig02-vec", "--out", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(dir.files(), ["fig02-vectors.png", "fig04-angular-falloff.png", "fig13-halfway-vector.png"]);
+    let o = phongfig(&["figures", "--only", "fig1", "--out", out]);
+    assert!(!o.status.success() && stderr(&o).contains("more than one"), "{}", stderr(&o));
+    let o = phongfig(&["figures", "--list", "--lang", "ru"]);
+    let list = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        list.contains("Виды отражений в модели освещения Фонга") && !list.contains("Kinds of reflection"),
+        "{list}"
+    );
+    assert!(list.contains("png, svg, pdf"), "{list}");
+}
