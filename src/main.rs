@@ -183,6 +183,11 @@ macro_rules! errln {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // On SIGINT or SIGTERM, undo what is not written yet and exit as a shell expects.
+    let _ = ctrlc::set_handler(|| {
+        output::clean_up_after_signal();
+        std::process::exit(130);
+    });
     let result = match cli.command {
         Command::Render(args) => run_render(&args),
         Command::Figures(args) => run_figures(&args),
@@ -198,7 +203,7 @@ fn main() -> ExitCode {
 }
 
 fn run_render(args: &RenderArgs) -> Result<(), Error> {
-    let mut scene = Scene::load(&args.scene, args.allow_outside_paths)?;
+    let (mut scene, inputs) = Scene::load_with_inputs(&args.scene, args.allow_outside_paths)?;
     let image = &mut scene.image;
     image.width = args.width.unwrap_or(image.width);
     image.height = args.height.unwrap_or(image.height);
@@ -212,18 +217,18 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
     let source = format!("{} with the command-line options", args.scene.display());
     scene.check().map_err(|v| v.in_source(&source))?;
     let layers = layer_plan(&scene, args.terms);
+    let paths: Vec<PathBuf> = layers
+        .iter()
+        .map(|l| if l.is_total() { args.output.clone() } else { output::sibling(&args.output, l.name()) })
+        .collect();
+    // Every target is checked before the render, which may take long.
+    output::check_targets(&paths)?;
+    output::check_not_inputs(&paths, &inputs)?;
     let images = render_layers(&scene, &layers)?;
     let files = images
         .iter()
-        .zip(&layers)
-        .map(|(img, layer)| {
-            let path = if layer.is_total() {
-                args.output.clone()
-            } else {
-                output::sibling(&args.output, layer.name())
-            };
-            Ok((path, output::encode_png(img)?))
-        })
+        .zip(paths)
+        .map(|(img, path)| Ok((path, output::encode_png(img)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     output::write_atomically(&files)
 }
@@ -313,6 +318,16 @@ fn formats(names: &[FormatArg]) -> Vec<Format> {
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    // The plot's target is checked before benchmarking; a quick run without --plot writes
+    // a new file of its own in the temporary folder instead (never the committed plot).
+    let plot_path = match (&args.plot, args.quick) {
+        (Some(p), _) => Some(p.clone()),
+        (None, true) => None,
+        (None, false) => Some(PathBuf::from("figures/speed-vs-error.png")),
+    };
+    if let Some(p) = &plot_path {
+        output::check_targets(std::slice::from_ref(p))?;
+    }
     let options = if args.quick { bench::BenchOptions::quick() } else { bench::BenchOptions::full() };
     let machine = bench::machine();
     // Figures first, while the process holds little else, so the peak memory is theirs.
@@ -338,17 +353,16 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     }
     let title = format!("Speed against error — {machine}{}", if args.quick { " (quick)" } else { "" });
     let plot = bench::plot(&rows, &title)?;
-    let path = args.plot.clone().unwrap_or_else(|| {
-        if args.quick {
-            std::env::temp_dir().join("phongfig-speed-vs-error-quick.png")
-        } else {
-            PathBuf::from("figures/speed-vs-error.png")
+    let path = match &plot_path {
+        Some(p) => {
+            output::save_png(&plot, p)?;
+            p.clone()
         }
-    });
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_owned(), source })?;
-    }
-    output::save_png(&plot, &path)?;
+        None => {
+            let png = output::encode_png(&plot)?;
+            output::save_new_in(&std::env::temp_dir(), "phongfig-speed-vs-error-quick.", ".png", &png)?
+        }
+    };
     errln!("bench: plot written to {}", path.display());
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! PNG encoding and atomic file writes: nothing half-written is ever left on disk.
+//! PNG encoding and safe, atomic file writes: nothing half-written is ever left on disk,
+//! and no existing file is ever missing while it is replaced.
 //!
 //! PNGs are written as 8-bit RGB (the images are opaque) with zlib level 3 and the Sub
 //! filter. Measured on the 14 English figures, one thread: level 3 + Sub takes 62 ms for
@@ -61,63 +62,248 @@ pub fn check_targets(paths: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
-/// Writes several files all or nothing: every file is first written to a temporary
-/// sibling; then each existing target is moved aside to a backup and its temporary renamed
-/// into place. If any step fails, the targets already replaced get their backups back and
-/// every temporary is removed, so the folder is as it was. Targets must be distinct,
-/// regular files or absent, in folders that exist.
+/// Refuses targets that are inputs of the same run (the scene file, a heightmap): the same
+/// file by its identity (device and inode), not by its name, so `./s.toml`, a link to it
+/// or `dir/../s.toml` are all caught.
 ///
 /// # Errors
-/// [`Error::Io`] naming the file that failed.
-pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    check_targets(&files.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>())?;
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
-    let written = files.iter().try_for_each(|(path, bytes)| {
-        let temp = temp_path(path, "tmp");
-        temps.push(temp.clone());
-        write_new(&temp, bytes).map_err(|source| Error::Io { path: path.clone(), source })
-    });
-    if let Err(e) = written {
-        remove_all(&temps);
-        return Err(e);
-    }
-    // (target, backup if it existed) for each target replaced so far.
-    let mut replaced: Vec<(&PathBuf, Option<PathBuf>)> = Vec::with_capacity(files.len());
-    for ((path, _), temp) in files.iter().zip(&temps) {
-        let step = (|| {
-            let backup = if path.exists() {
-                let b = temp_path(path, "bak");
-                std::fs::rename(path, &b)?;
-                Some(b)
-            } else {
-                None
-            };
-            replaced.push((path, backup));
-            std::fs::rename(temp, path)
-        })();
-        if let Err(source) = step {
-            for (target, backup) in replaced.iter().rev() {
-                let _ = match backup {
-                    Some(b) => std::fs::rename(b, target),
-                    None => std::fs::remove_file(target),
-                };
+/// [`Error::Io`] naming the target and the input it is.
+pub fn check_not_inputs(targets: &[PathBuf], inputs: &[PathBuf]) -> Result<()> {
+    for target in targets {
+        let Ok(t) = std::fs::metadata(target) else { continue };
+        for input in inputs {
+            if std::fs::metadata(input).is_ok_and(|i| same_file(&t, &i)) {
+                let message = format!("is {}, an input of this run; choose another output", input.display());
+                return Err(Error::Io { path: target.clone(), source: std::io::Error::other(message) });
             }
-            remove_all(&temps);
-            return Err(Error::Io { path: path.clone(), source });
-        }
-    }
-    for (_, backup) in &replaced {
-        if let Some(b) = backup {
-            let _ = std::fs::remove_file(b);
         }
     }
     Ok(())
 }
 
-fn remove_all(paths: &[PathBuf]) {
-    for p in paths {
-        let _ = std::fs::remove_file(p);
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    a.dev() == b.dev() && a.ino() == b.ino()
+}
+
+#[cfg(not(unix))]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    a.len() == b.len() && a.modified().ok() == b.modified().ok() && a.created().ok() == b.created().ok()
+}
+
+/// Writes `bytes` to a new file in `dir` named `prefix` + random + `suffix` (never an
+/// existing file or link) and returns its path.
+///
+/// # Errors
+/// [`Error::Io`] naming the folder.
+pub fn save_new_in(dir: &Path, prefix: &str, suffix: &str, bytes: &[u8]) -> Result<PathBuf> {
+    let io = |source| Error::Io { path: dir.to_owned(), source };
+    let mut b = tempfile::Builder::new();
+    b.prefix(prefix).suffix(suffix);
+    #[cfg(unix)]
+    b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut file = b.tempfile_in(dir).map_err(io)?;
+    file.write_all(bytes).map_err(io)?;
+    let (_, path) = file.keep().map_err(|e| io(e.error))?;
+    Ok(path)
+}
+
+/// Writes several files all or nothing, each replaced in one step.
+///
+/// Every file is first written to a fresh temporary beside its target — an unpredictable
+/// name, created exclusively, never through a symbolic link (`tempfile`) — and synced. One
+/// file then replaces its target with a single rename, so readers see the old file or the
+/// new one and never no file. Several files keep a backup of each existing target first
+/// (a hard link, so the target never goes missing either), rename their temporaries in,
+/// and, if any step fails, rename the backups back: the folder is as it was. A run that
+/// finds temporaries or backups of its own targets left by a killed run removes the
+/// temporaries and restores the backups before it starts, and the CLI's SIGINT / SIGTERM
+/// handler does the same for its own ([`clean_up_after_signal`]). Targets must be
+/// distinct, regular files or absent, in folders that exist ([`check_targets`]).
+///
+/// # Errors
+/// [`Error::Io`] naming the file that failed.
+pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    check_targets(&files.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>())?;
+    for (path, _) in files {
+        recover_leftovers(path);
     }
+    fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
+        move |source| Error::Io { path: path.to_owned(), source }
+    }
+    let mut temps = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        temps.push(Pending::temporary(path, bytes).map_err(io(path))?);
+    }
+    if let ([(path, _)], [temp]) = (files, temps.as_mut_slice()) {
+        return temp.persist(path).map_err(io(path));
+    }
+    let mut backups = Vec::with_capacity(files.len());
+    for (path, _) in files {
+        backups.push(Pending::backup(path).map_err(io(path))?);
+    }
+    for (k, ((path, _), temp)) in files.iter().zip(&mut temps).enumerate() {
+        if let Err(source) = temp.persist(path) {
+            for ((target, _), backup) in files[..k].iter().zip(&mut backups) {
+                if let Some(b) = backup {
+                    let _ = b.persist(target);
+                } else {
+                    let _ = std::fs::remove_file(target);
+                }
+            }
+            return Err(Error::Io { path: path.clone(), source });
+        }
+    }
+    Ok(())
+}
+
+/// Marks the names of temporaries and backups: `.NAME.PID.XXXXXX.phongfig-tmp` beside
+/// `NAME` (the process id tells a live run's files from a killed run's).
+const TEMP_SUFFIX: &str = ".phongfig-tmp";
+const BACKUP_SUFFIX: &str = ".phongfig-bak";
+
+/// A temporary or backup file of this process that is not in place yet: removed when
+/// dropped (a temporary) or restored over its target by the signal handler (a backup).
+struct Pending {
+    path: Option<tempfile::TempPath>,
+}
+
+/// What the signal handler undoes: live temporaries (removed) and backups (restored over
+/// their targets).
+static LIVE: std::sync::Mutex<Vec<(PathBuf, Option<PathBuf>)>> = std::sync::Mutex::new(Vec::new());
+
+fn live() -> std::sync::MutexGuard<'static, Vec<(PathBuf, Option<PathBuf>)>> {
+    LIVE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+impl Pending {
+    /// `.NAME.PID.`: how this process's temporaries and backups of `target` begin.
+    fn prefix(target: &Path) -> String {
+        let name = target.file_name().unwrap_or_default().to_string_lossy();
+        format!(".{name}.{}.", std::process::id())
+    }
+
+    /// `bytes` in a fresh temporary beside `target`, synced, with the permissions a new
+    /// file gets (0666 less the umask).
+    fn temporary(target: &Path, bytes: &[u8]) -> std::io::Result<Pending> {
+        let prefix = Pending::prefix(target);
+        let mut b = tempfile::Builder::new();
+        b.prefix(&prefix).suffix(TEMP_SUFFIX);
+        #[cfg(unix)]
+        b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let mut file = b.tempfile_in(folder(target))?;
+        live().push((file.path().to_owned(), None));
+        file.write_all(bytes)?;
+        file.as_file().sync_all()?;
+        Ok(Pending { path: Some(file.into_temp_path()) })
+    }
+
+    /// A hard link to `target` beside it (a copy where links are not supported), `None`
+    /// when there is no target yet.
+    fn backup(target: &Path) -> std::io::Result<Option<Pending>> {
+        if !target.exists() {
+            return Ok(None);
+        }
+        let prefix = Pending::prefix(target);
+        let link = |p: &Path| match std::fs::hard_link(target, p) {
+            Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => copy_new(target, p),
+            other => other,
+        };
+        let file =
+            tempfile::Builder::new().prefix(&prefix).suffix(BACKUP_SUFFIX).make_in(folder(target), link)?;
+        live().push((file.path().to_owned(), Some(target.to_owned())));
+        Ok(Some(Pending { path: Some(file.into_temp_path()) }))
+    }
+
+    /// Renames the file over `target`, in one step.
+    fn persist(&mut self, target: &Path) -> std::io::Result<()> {
+        let Some(path) = self.path.take() else { return Ok(()) };
+        let name = path.to_path_buf();
+        let result = path.persist(target).map_err(|e| e.error);
+        live().retain(|(p, _)| *p != name);
+        result
+    }
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        if let Some(path) = self.path.take() {
+            let name = path.to_path_buf();
+            drop(path); // removes the file
+            live().retain(|(p, _)| *p != name);
+        }
+    }
+}
+
+/// A copy of `from` at `to`, which must not exist yet.
+fn copy_new(from: &Path, to: &Path) -> std::io::Result<()> {
+    let mut src = std::fs::File::open(from)?;
+    let mut dst = std::fs::OpenOptions::new().write(true).create_new(true).open(to)?;
+    std::io::copy(&mut src, &mut dst)?;
+    dst.sync_all()
+}
+
+fn folder(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// Removes the temporaries and restores the backups of `target` that a killed run left
+/// (those of a process that is still running are left alone).
+fn recover_leftovers(target: &Path) {
+    let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else { return };
+    let Ok(entries) = std::fs::read_dir(folder(target)) else { return };
+    let prefix = format!(".{name}.");
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file.strip_prefix(&prefix) else { continue };
+        let pid = rest.split('.').next().and_then(|p| p.parse::<u32>().ok());
+        if pid.is_some_and(process_is_alive) {
+            continue;
+        }
+        let path = entry.path();
+        if file.ends_with(TEMP_SUFFIX) {
+            let _ = std::fs::remove_file(&path);
+        } else if file.ends_with(BACKUP_SUFFIX) {
+            restore(&path, target);
+        }
+    }
+}
+
+/// True when a process `pid` is running (read from `/proc` where there is one; elsewhere
+/// only this process counts as running).
+fn process_is_alive(pid: u32) -> bool {
+    pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists()
+}
+
+/// Undoes what this process has not finished writing: removes its temporaries and
+/// restores its backups over their targets. For the CLI's SIGINT / SIGTERM handler; a
+/// kill that cannot be handled (SIGKILL) leaves them for the next run to clean up.
+pub fn clean_up_after_signal() {
+    undo_pending(|_| true);
+}
+
+/// Undoes this process's pending files whose paths `which` picks.
+fn undo_pending(which: impl Fn(&Path) -> bool) {
+    let mut pending = live();
+    for (path, target) in pending.iter().filter(|(p, _)| which(p)) {
+        if let Some(t) = target {
+            restore(path, t);
+        } else {
+            let _ = std::fs::remove_file(path);
+        }
+    }
+    pending.retain(|(p, _)| !which(p));
+}
+
+/// Renames a backup over its target; a backup that is still a link to the target itself
+/// (the target was never replaced: rename does nothing then) is removed.
+fn restore(backup: &Path, target: &Path) {
+    let _ = std::fs::rename(backup, target);
+    let _ = std::fs::remove_file(backup);
 }
 
 /// `OUT.png` → `OUT.<name>.png`: where a layer or variant of `out` is written. Built from
@@ -139,17 +325,6 @@ pub fn sibling(out: &Path, name: &str) -> PathBuf {
 /// As [`encode_png`] and [`write_atomically`].
 pub fn save_png(pixmap: &Pixmap, path: &Path) -> Result<()> {
     write_atomically(&[(path.to_owned(), encode_png(pixmap)?)])
-}
-
-fn temp_path(path: &Path, kind: &str) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.{kind}", std::process::id()))
-}
-
-fn write_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut f = std::fs::File::create(path)?;
-    f.write_all(bytes)?;
-    f.sync_all()
 }
 
 #[cfg(test)]
@@ -187,6 +362,93 @@ mod tests {
         write_atomically(&ok).unwrap();
         assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), b"new a");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("phongfig-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_planted_at_a_predictable_temporary_name_is_not_followed() {
+        let dir = scratch("planted");
+        let victim = dir.join("victim.txt");
+        std::fs::write(&victim, b"precious").unwrap();
+        // The names the old scheme used (.OUT.png.PID.tmp, .OUT.png.PID.bak) for this process.
+        for kind in ["tmp", "bak"] {
+            let planted = dir.join(format!(".out.png.{}.{kind}", std::process::id()));
+            std::os::unix::fs::symlink(&victim, planted).unwrap();
+        }
+        write_atomically(&[(dir.join("out.png"), b"new".to_vec())]).unwrap();
+        write_atomically(&[(dir.join("out.png"), b"newer".to_vec()), (dir.join("b.png"), b"b".to_vec())])
+            .unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        let out = std::fs::symlink_metadata(dir.join("out.png")).unwrap();
+        assert!(out.file_type().is_file(), "out.png must be a regular file, not a link");
+        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"newer");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn leftovers_of_a_killed_run_are_removed_or_restored() {
+        let dir = scratch("leftovers");
+        let dead = 4_000_000_000u32; // no such process
+        std::fs::write(dir.join(format!(".a.png.{dead}.x1.phongfig-tmp")), b"half").unwrap();
+        std::fs::write(dir.join(format!(".b.png.{dead}.x2.phongfig-bak")), b"old b").unwrap();
+        std::fs::write(dir.join(format!(".c.png.{dead}.x3.phongfig-tmp")), b"not ours").unwrap();
+        // A run writing a.png and b.png: a's temporary is removed, b's backup restored, then
+        // both written; c.png is not among the targets, so its leftover stays.
+        write_atomically(&[(dir.join("a.png"), b"a".to_vec()), (dir.join("b.png"), b"new b".to_vec())])
+            .unwrap();
+        assert_eq!(names(&dir), [format!(".c.png.{dead}.x3.phongfig-tmp"), "a.png".into(), "b.png".into()]);
+        assert_eq!(std::fs::read(dir.join("b.png")).unwrap(), b"new b");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_signal_clean_up_removes_temporaries_and_restores_backups() {
+        let dir = scratch("signal");
+        let target = dir.join("t.png");
+        std::fs::write(&target, b"old").unwrap();
+        let mine = |p: &Path| p.starts_with(&dir); // not the files of tests running beside
+        let temp = Pending::temporary(&target, b"new").unwrap();
+        let backup = Pending::backup(&target).unwrap().unwrap();
+        undo_pending(mine); // a signal before the target was replaced
+        assert_eq!(names(&dir), ["t.png"]);
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        drop((temp, backup));
+        let mut temp = Pending::temporary(&target, b"new").unwrap();
+        let backup = Pending::backup(&target).unwrap().unwrap();
+        temp.persist(&target).unwrap();
+        undo_pending(mine); // a signal after it was
+        assert_eq!(names(&dir), ["t.png"]);
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        drop(backup);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn written_files_get_the_permissions_of_a_new_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("mode");
+        std::fs::write(dir.join("plain"), b"x").unwrap();
+        write_atomically(&[(dir.join("ours"), b"x".to_vec())]).unwrap();
+        let mode = |n: &str| std::fs::metadata(dir.join(n)).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode("ours"), mode("plain"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

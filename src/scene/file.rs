@@ -16,6 +16,7 @@ use crate::surface::{Bump, HeightKind, HeightMap, Heightfield, PolySphere, Spher
 use glam::{DVec2, DVec3};
 use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -28,44 +29,123 @@ pub struct LoadOptions {
     pub allow_outside_paths: bool,
 }
 
-/// Reads a scene file (at most [`limits::MAX_SCENE_BYTES`]) and validates it.
-pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<Scene> {
-    let io = |source| Error::Io { path: path.to_owned(), source };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > limits::MAX_SCENE_BYTES {
-        return Err(Error::Invalid {
-            file: path.display().to_string(),
-            key: "(file)".into(),
-            message: format!("{size} bytes is over the limit of {} bytes", limits::MAX_SCENE_BYTES),
-        });
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+/// Reads a scene file (at most [`limits::MAX_SCENE_BYTES`]) and validates it; returns the
+/// scene and every file it read (the scene file first, then its heightmaps).
+pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<(Scene, Vec<PathBuf>)> {
     let name = path.display().to_string();
-    let text = String::from_utf8(bytes).map_err(|e| Error::Syntax {
-        file: name.clone(),
+    let bytes = read_bounded(path, limits::MAX_SCENE_BYTES).map_err(|e| match e {
+        Bounded::Io(source) => Error::Io { path: path.to_owned(), source },
+        Bounded::TooLong => Error::Invalid {
+            file: name.clone(),
+            key: "(file)".into(),
+            message: format!("is over the limit of {} bytes", limits::MAX_SCENE_BYTES),
+        },
+    })?;
+    let base_dir = path.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
+    let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), allow_outside_paths };
+    let (scene, mut inputs) = parse_text(&bytes, &name, &options)?;
+    inputs.insert(0, path.to_owned());
+    Ok((scene, inputs))
+}
+
+/// Why a bounded read failed.
+pub(crate) enum Bounded {
+    /// The operating system's error, or a file that is not a regular file.
+    Io(std::io::Error),
+    /// More bytes than the limit.
+    TooLong,
+}
+
+/// At most `limit` bytes of a regular file (a FIFO, device or folder is refused before it
+/// is opened for reading), read through a bounded reader: the size the file reports is
+/// not trusted (`/dev/zero` reports 0).
+pub(crate) fn read_bounded(path: &Path, limit: u64) -> std::result::Result<Vec<u8>, Bounded> {
+    let meta = std::fs::metadata(path).map_err(Bounded::Io)?;
+    if !meta.is_file() {
+        return Err(Bounded::Io(std::io::Error::other("is not a regular file")));
+    }
+    read_limited(std::fs::File::open(path).map_err(Bounded::Io)?, limit)
+}
+
+/// At most `limit` bytes of `reader` (standard input, say).
+pub(crate) fn read_limited(reader: impl std::io::Read, limit: u64) -> std::result::Result<Vec<u8>, Bounded> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    reader.take(limit + 1).read_to_end(&mut bytes).map_err(Bounded::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(Bounded::TooLong);
+    }
+    Ok(bytes)
+}
+
+/// Validates scene-file bytes (UTF-8 TOML); returns the scene and the heightmaps it read.
+pub(super) fn parse_text(bytes: &[u8], name: &str, options: &LoadOptions) -> Result<(Scene, Vec<PathBuf>)> {
+    let text = std::str::from_utf8(bytes).map_err(|e| Error::Syntax {
+        file: name.to_owned(),
         line: 1,
         column: 1,
         key: String::new(),
         message: format!("not UTF-8: {e}"),
     })?;
-    let base_dir = path.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
-    let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), allow_outside_paths };
-    parse(&text, &name, &options)
+    parse_with_inputs(text, name, options)
 }
 
 /// Parses and validates a scene from TOML text.
 pub(super) fn parse(text: &str, name: &str, options: &LoadOptions) -> Result<Scene> {
+    parse_with_inputs(text, name, options).map(|(scene, _)| scene)
+}
+
+/// [`parse`], and the heightmaps it read.
+fn parse_with_inputs(text: &str, name: &str, options: &LoadOptions) -> Result<(Scene, Vec<PathBuf>)> {
     let syntax = |e: toml::de::Error, key: String| {
         let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
-        Error::Syntax { file: name.into(), line, column, key, message: e.message().trim().to_owned() }
+        let message = readable(&key, e.message().trim(), e.span().map(|s| &text[s]));
+        let key = if key.is_empty() { key } else { format!("{key}: ") };
+        Error::Syntax { file: name.into(), line, column, key, message }
     };
     let de = toml::Deserializer::parse(text).map_err(|e| syntax(e, String::new()))?;
     let file: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
         let key = e.path().to_string();
-        let key = if key == "." || key.is_empty() { String::new() } else { format!("{key}: ") };
+        let key = if key == "." { String::new() } else { key };
         syntax(e.into_inner(), key)
     })?;
-    Validator { file: name, options, heightmap_pixels: std::cell::Cell::new(0) }.scene(file)
+    let v =
+        Validator { file: name, options, heightmap_pixels: Cell::new(0), inputs: RefCell::new(Vec::new()) };
+    let scene = v.scene(file)?;
+    Ok((scene, v.inputs.into_inner()))
+}
+
+/// The tables of a scene file, which `[[…]]` (an array of tables) cannot stand for.
+const TABLES: [&str; 5] = ["image", "camera", "material", "tessellation", "domain"];
+
+/// The parser's message in the words of the scene format: "a whole number" and "a number"
+/// for Rust's types, the name of a duplicate key (from the text at the error), a table
+/// written as an array of tables, and how many elements an array has.
+fn readable(key: &str, message: &str, at: Option<&str>) -> String {
+    let table = key.strip_suffix("[0]").filter(|k| k.rsplit('.').next().is_some_and(|t| TABLES.contains(&t)));
+    if let Some(t) = table {
+        // sphere[2].material → sphere.material, as its header is written.
+        let header: String =
+            t.split('.').map(|part| part.split('[').next().unwrap_or(part)).collect::<Vec<_>>().join(".");
+        return format!("`{header}` is a table, not an array of tables: write [{header}], not [[{header}]]");
+    }
+    if message.starts_with("duplicate key") {
+        let name = at.and_then(|t| t.split(['=', ']', '\n']).next()).map(str::trim).filter(|k| !k.is_empty());
+        if let Some(k) = name {
+            return format!("duplicate key `{k}`: it is already set above in the same table");
+        }
+    }
+    let mut m = message.to_owned();
+    for (rust, words) in [("u32", "a whole number"), ("u64", "a whole number"), ("f64", "a number")] {
+        m = m.replace(&format!("expected {rust}"), &format!("expected {words}"));
+    }
+    match m.strip_prefix("invalid length ") {
+        Some(rest) => match rest.split_once(", expected ") {
+            Some((n, what)) => format!("has {n} elements; expected {what}"),
+            None => m,
+        },
+        None => m,
+    }
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.
@@ -131,9 +211,9 @@ enum EncodingName {
 #[serde(deny_unknown_fields)]
 struct CameraFile {
     projection: Option<ProjectionName>,
-    eye: Option<[f64; 3]>,
-    target: Option<[f64; 3]>,
-    up: Option<[f64; 3]>,
+    eye: Option<Exact<3>>,
+    target: Option<Exact<3>>,
+    up: Option<Exact<3>>,
     view_height: Option<f64>,
     fov_deg: Option<f64>,
 }
@@ -148,7 +228,7 @@ enum ProjectionName {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereFile {
-    center: Option<[f64; 3]>,
+    center: Option<Exact<3>>,
     radius: Option<f64>,
     tessellation: Option<TessellationFile>,
     shading: Option<ShadingName>,
@@ -205,14 +285,14 @@ enum KindName {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DomainFile {
-    min: [f64; 2],
-    max: [f64; 2],
+    min: Exact<2>,
+    max: Exact<2>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BumpFile {
-    center: Option<[f64; 2]>,
+    center: Option<Exact<2>>,
     height: f64,
     width: f64,
 }
@@ -222,7 +302,7 @@ struct BumpFile {
 struct WaveFile {
     amplitude: f64,
     wavelength: f64,
-    direction: Option<[f64; 2]>,
+    direction: Option<Exact<2>>,
     phase_deg: Option<f64>,
 }
 
@@ -232,9 +312,9 @@ struct LightFile {
     #[serde(rename = "type")]
     kind: LightName,
     intensity: Option<Colour>,
-    position: Option<[f64; 3]>,
-    direction: Option<[f64; 3]>,
-    attenuation: Option<[f64; 3]>,
+    position: Option<Exact<3>>,
+    direction: Option<Exact<3>>,
+    attenuation: Option<Exact<3>>,
     focus: Option<f64>,
     outer_angle_deg: Option<f64>,
 }
@@ -245,6 +325,49 @@ enum LightName {
     Directional,
     Point,
     Spot,
+}
+
+/// An array of exactly N numbers (`center = [0.5, 0, 0, 999]` is refused, not cut to 3).
+#[derive(Clone, Copy)]
+struct Exact<const N: usize>([f64; N]);
+
+impl<'de, const N: usize> Deserialize<'de> for Exact<N> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_seq(ExactVisitor::<N>)
+    }
+}
+
+struct ExactVisitor<const N: usize>;
+
+impl<'de, const N: usize> Visitor<'de> for ExactVisitor<N> {
+    type Value = Exact<N>;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "an array of exactly {N} numbers")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<Exact<N>, A::Error> {
+        exact_numbers(seq, &self).map(Exact)
+    }
+}
+
+/// Exactly N numbers from `seq`, else an error that says how many there were.
+fn exact_numbers<'de, const N: usize, A: SeqAccess<'de>>(
+    mut seq: A,
+    expected: &dyn de::Expected,
+) -> std::result::Result<[f64; N], A::Error> {
+    let mut v = [0.0; N];
+    for (i, slot) in v.iter_mut().enumerate() {
+        *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, expected))?;
+    }
+    let mut extra = 0;
+    while seq.next_element::<de::IgnoredAny>()?.is_some() {
+        extra += 1;
+    }
+    if extra > 0 {
+        return Err(de::Error::invalid_length(N + extra, expected));
+    }
+    Ok(v)
 }
 
 /// A colour: `[r, g, b]` or one number for grey.
@@ -277,15 +400,8 @@ impl<'de> Visitor<'de> for ColourVisitor {
         Ok(Colour([v as f64; 3]))
     }
 
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Colour, A::Error> {
-        let mut c = [0.0; 3];
-        for (i, slot) in c.iter_mut().enumerate() {
-            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
-        }
-        if seq.next_element::<de::IgnoredAny>()?.is_some() {
-            return Err(de::Error::invalid_length(4, &self));
-        }
-        Ok(Colour(c))
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<Colour, A::Error> {
+        exact_numbers(seq, &self).map(Colour)
     }
 }
 
@@ -298,7 +414,9 @@ struct Validator<'a> {
     file: &'a str,
     options: &'a LoadOptions,
     /// Heightmap pixels read so far: all of a scene's heightmaps share one budget.
-    heightmap_pixels: std::cell::Cell<u64>,
+    heightmap_pixels: Cell<u64>,
+    /// The heightmaps read so far.
+    inputs: RefCell<Vec<PathBuf>>,
 }
 
 type Key<'k> = &'k str;
@@ -379,9 +497,9 @@ impl Validator<'_> {
                 Projection::Perspective { fov_y: self.degrees("camera.fov_deg", f.fov_deg.unwrap_or(30.0))? }
             }
         };
-        let eye = self.point("camera.eye", f.eye.unwrap_or([0.0, 0.0, 10.0]))?;
-        let target = self.point("camera.target", f.target.unwrap_or([0.0; 3]))?;
-        let up = self.direction("camera.up", f.up.unwrap_or([0.0, 1.0, 0.0]))?;
+        let eye = self.point("camera.eye", f.eye.map_or([0.0, 0.0, 10.0], |v| v.0))?;
+        let target = self.point("camera.target", f.target.map_or([0.0; 3], |v| v.0))?;
+        let up = self.direction("camera.up", f.up.map_or([0.0, 1.0, 0.0], |v| v.0))?;
         if (target - eye).length() == 0.0 {
             return Err(self.invalid("camera.target", "equals camera.eye: the camera looks nowhere"));
         }
@@ -393,7 +511,7 @@ impl Validator<'_> {
     }
 
     fn sphere(&self, key: Key, f: SphereFile) -> Result<Object> {
-        let center = self.point(&format!("{key}.center"), f.center.unwrap_or([0.0; 3]))?;
+        let center = self.point(&format!("{key}.center"), f.center.map_or([0.0; 3], |v| v.0))?;
         let sphere = Sphere { center, radius: f.radius.unwrap_or(1.0) };
         self.rule(rules::sphere(key, &sphere))?;
         let material = self.material(&format!("{key}.material"), f.material)?;
@@ -434,7 +552,7 @@ impl Validator<'_> {
     fn heightfield(&self, key: Key, f: HeightfieldFile) -> Result<Object> {
         let sub = |name: &str| format!("{key}.{name}");
         let (min, max) = match &f.domain {
-            Some(d) => (DVec2::from_array(d.min), DVec2::from_array(d.max)),
+            Some(d) => (DVec2::from_array(d.min.0), DVec2::from_array(d.max.0)),
             None => (DVec2::splat(-2.0), DVec2::splat(2.0)),
         };
         let base = f.base.unwrap_or(0.0);
@@ -472,7 +590,7 @@ impl Validator<'_> {
     fn bumps(&self, key: Key, f: Option<Vec<BumpFile>>) -> Result<Vec<Bump>> {
         let list = self.terms_list(key, f, "bumps = [{ center = [0, 0], height = 0.5, width = 0.3 }]")?;
         let bump = |b: BumpFile| Bump {
-            center: DVec2::from_array(b.center.unwrap_or([0.0; 2])),
+            center: DVec2::from_array(b.center.map_or([0.0; 2], |c| c.0)),
             height: b.height,
             width: b.width,
         };
@@ -485,7 +603,7 @@ impl Validator<'_> {
             .enumerate()
             .map(|(i, w)| {
                 let k = format!("{key}[{i}]");
-                let direction = DVec2::from_array(w.direction.unwrap_or([1.0, 0.0]));
+                let direction = DVec2::from_array(w.direction.map_or([1.0, 0.0], |d| d.0));
                 let phase = w.phase_deg.unwrap_or(0.0);
                 self.rule(rules::number(&format!("{k}.phase_deg"), phase))?;
                 Ok(Wave {
@@ -519,7 +637,13 @@ impl Validator<'_> {
                 )));
             }
         }
-        let bad = |message: String| Error::Image { path: full.clone(), message };
+        // Every failure names the scene file and the key, then the heightmap and the reason.
+        let bad = |message: String| self.invalid(key, format!("{}: {message}", full.display()));
+        let io = |e: std::io::Error| bad(e.to_string());
+        let meta = std::fs::metadata(&full).map_err(io)?;
+        if !meta.is_file() {
+            return Err(bad("is not a regular file".into()));
+        }
         let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
         let (w, h) = reader.into_dimensions().map_err(|e| bad(e.to_string()))?;
         self.rule(rules::heightmap_size(key, w.into(), h.into()))?;
@@ -539,6 +663,7 @@ impl Validator<'_> {
         if width < 2 || height < 2 {
             return Err(bad(format!("decoded as {width}×{height}, not at least 2×2")));
         }
+        self.inputs.borrow_mut().push(full.clone());
         let samples = img.pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect();
         Ok(HeightMap { width, height, samples, scale })
     }
@@ -557,11 +682,11 @@ impl Validator<'_> {
         self.unused(&sub("direction"), f.direction.is_some() && f.kind == LightName::Point, kind)?;
         self.unused(&sub("focus"), f.focus.is_some() && f.kind != LightName::Spot, kind)?;
         self.unused(&sub("outer_angle_deg"), f.outer_angle_deg.is_some() && f.kind != LightName::Spot, kind)?;
-        let need = |name: &str, v: Option<[f64; 3]>| {
-            v.ok_or_else(|| self.invalid(&sub(name), format!("is required for {kind}")))
+        let need = |name: &str, v: Option<Exact<3>>| {
+            v.map(|v| v.0).ok_or_else(|| self.invalid(&sub(name), format!("is required for {kind}")))
         };
         let attenuation = || {
-            let [a0, a1, a2] = f.attenuation.unwrap_or([1.0, 0.0, 0.0]);
+            let [a0, a1, a2] = f.attenuation.map_or([1.0, 0.0, 0.0], |v| v.0);
             Attenuation { a0, a1, a2 }
         };
         let emitter = match f.kind {

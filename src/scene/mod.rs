@@ -156,6 +156,18 @@ impl Scene {
     /// # Errors
     /// As [`Scene::from_toml`], and [`crate::Error::Io`] when the file cannot be read.
     pub fn load(path: &std::path::Path, allow_outside_paths: bool) -> crate::Result<Scene> {
+        file::load(path, allow_outside_paths).map(|(scene, _)| scene)
+    }
+
+    /// [`Scene::load`], and every file it read: the scene file, then its heightmaps (so
+    /// that an output can be refused when it is one of them).
+    ///
+    /// # Errors
+    /// As [`Scene::load`].
+    pub fn load_with_inputs(
+        path: &std::path::Path,
+        allow_outside_paths: bool,
+    ) -> crate::Result<(Scene, Vec<std::path::PathBuf>)> {
         file::load(path, allow_outside_paths)
     }
 }

@@ -283,8 +283,8 @@ pub fn counts(lights: usize, objects: usize, polygons: u64) -> Rule {
     }
     if objects > limits::MAX_OBJECTS {
         return Err(Violation::new(
-            "sphere",
-            format!("{objects} objects is over the limit of {}", limits::MAX_OBJECTS),
+            "sphere + heightfield",
+            format!("{objects} spheres and heightfields in all is over the limit of {}", limits::MAX_OBJECTS),
         ));
     }
     if polygons > limits::MAX_POLYGONS {

@@ -5,6 +5,7 @@
 
 mod cli;
 mod figures;
+mod hostile;
 mod properties;
 mod regressions;
 mod support;
