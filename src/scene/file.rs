@@ -109,8 +109,13 @@ fn parse_with_inputs(text: &str, name: &str, options: &LoadOptions) -> Result<(S
         let key = if key == "." { String::new() } else { key };
         syntax(e.into_inner(), key)
     })?;
-    let v =
-        Validator { file: name, options, heightmap_pixels: Cell::new(0), inputs: RefCell::new(Vec::new()) };
+    let v = Validator {
+        file: name,
+        options,
+        heightmap_pixels: Cell::new(0),
+        inputs: RefCell::new(Vec::new()),
+        decoded: RefCell::new(Vec::new()),
+    };
     let scene = v.scene(file)?;
     Ok((scene, v.inputs.into_inner()))
 }
@@ -417,6 +422,8 @@ struct Validator<'a> {
     heightmap_pixels: Cell<u64>,
     /// The heightmaps read so far.
     inputs: RefCell<Vec<PathBuf>>,
+    /// Each heightmap file decoded so far, by its canonical path.
+    decoded: RefCell<Vec<(PathBuf, super::heightmap::Decoded)>>,
 }
 
 type Key<'k> = &'k str;
@@ -644,28 +651,24 @@ impl Validator<'_> {
         if !meta.is_file() {
             return Err(bad("is not a regular file".into()));
         }
-        let reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
-        let (w, h) = reader.into_dimensions().map_err(|e| bad(e.to_string()))?;
+        let (w, h) = super::heightmap::size(&full).map_err(bad)?;
         self.rule(rules::heightmap_size(key, w.into(), h.into()))?;
         let total = self.heightmap_pixels.get() + u64::from(w) * u64::from(h);
         self.rule(rules::heightmap_total(key, total))?;
         self.heightmap_pixels.set(total);
-        // Decode under limits that match what was just checked, and trust only the decoded
-        // image's own size (the file may have changed since its header was read).
-        let mut reader = image::ImageReader::open(&full).map_err(io)?.with_guessed_format().map_err(io)?;
-        let mut decoder_limits = image::Limits::default();
-        decoder_limits.max_image_width = Some(w);
-        decoder_limits.max_image_height = Some(h);
-        decoder_limits.max_alloc = Some(limits::MAX_HEIGHTMAP_PIXELS * 8);
-        reader.limits(decoder_limits);
-        let img = reader.decode().map_err(|e| bad(e.to_string()))?.into_luma16();
-        let (width, height) = (img.width() as usize, img.height() as usize);
-        if width < 2 || height < 2 {
-            return Err(bad(format!("decoded as {width}×{height}, not at least 2×2")));
-        }
-        self.inputs.borrow_mut().push(full.clone());
-        let samples = img.pixels().map(|p| f32::from(p.0[0]) / 65535.0).collect();
-        Ok(HeightMap { width, height, samples, scale })
+        // Each file is decoded once, however many heightfields use it.
+        let canonical = full.canonicalize().map_err(io)?;
+        let cached = self.decoded.borrow().iter().find(|(p, _)| *p == canonical).map(|(_, d)| d.clone());
+        let map = match cached {
+            Some(d) => d,
+            None => {
+                let d = super::heightmap::decode(&full, w, h).map_err(bad)?;
+                self.decoded.borrow_mut().push((canonical, d.clone()));
+                self.inputs.borrow_mut().push(full.clone());
+                d
+            }
+        };
+        Ok(HeightMap { width: map.width, height: map.height, samples: map.samples, scale })
     }
 
     fn light(&self, key: Key, f: LightFile) -> Result<Light> {

@@ -6,6 +6,7 @@
 //! guess about.
 
 pub mod file;
+mod heightmap;
 pub mod rules;
 
 use crate::camera::{Camera, Projection};

@@ -206,3 +206,37 @@ fn term_files_keep_the_bytes_of_a_name_that_is_not_utf8() {
         );
     }
 }
+
+/// A 2 × 2 grey PNG whose iCCP chunk inflates to `inflated` bytes (a few hundred KB on disk).
+fn png_with_huge_iccp(inflated: usize) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut info = png::Info::with_size(2, 2);
+    info.color_type = png::ColorType::Grayscale;
+    info.icc_profile = Some(std::borrow::Cow::Owned(vec![0; inflated]));
+    let mut w = png::Encoder::with_info(&mut out, info).unwrap().write_header().unwrap();
+    w.write_image_data(&[0, 64, 128, 255]).unwrap();
+    w.finish().unwrap();
+    out
+}
+
+#[cfg(unix)]
+#[test]
+fn a_side_chunk_bomb_in_a_heightmap_is_not_inflated() {
+    let dir = Scratch::new("chunk-bomb");
+    let bomb = png_with_huge_iccp(256 << 20);
+    assert!(bomb.len() < 1 << 20, "{} bytes", bomb.len());
+    std::fs::write(dir.path("bomb.png"), bomb).unwrap();
+    // Forty heightfields on the one file: it is decoded once.
+    let one = "[[heightfield]]\nkind = \"image\"\nimage = \"bomb.png\"\n";
+    let scene = dir.write("s.toml", &format!("[image]\nwidth = 16\nheight = 16\n{}", one.repeat(40)));
+    // 120 MB of address space: the 256 MB the chunk inflates to cannot fit, the heights can.
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 120000; exec \"$0\" render \"$1\" -o \"$2\"")
+        .arg(env!("CARGO_BIN_EXE_phongfig"))
+        .arg(&scene)
+        .arg(dir.path("out.png"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{:?}: {}", o.status, stderr(&o));
+}
