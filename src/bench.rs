@@ -492,7 +492,7 @@ pub fn table(rows: &[Row]) -> String {
 ///
 /// # Panics
 /// Never: the canvas has a fixed, valid size.
-pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
+pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Canvas> {
     use crate::draw::{Anchor, Axis, Canvas, Color, Marker, Plot, Point, Rect, Stroke, TextStyle};
     use crate::draw::{SERIES, legend_strip, rgb};
     let (w, h) = (1100.0, 720.0);
@@ -566,7 +566,7 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
     }
     let style = TextStyle::new(14.0).with_color(rgb(34, 34, 34));
     legend_strip(&mut c, Rect::from_xywh(10.0, h - 40.0, w - 20.0, 30.0), &legend, &style);
-    Ok(c.into_pixmap().expect("a fixed, small canvas"))
+    Ok(c)
 }
 
 /// "flat, 16×8 polygons" → "16×8".

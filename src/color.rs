@@ -42,6 +42,17 @@ pub fn encode_channel(x: f64, encoding: Encoding) -> u8 {
     (v * 255.0 + 0.5) as u8
 }
 
+/// One linear channel to its 16-bit level: clamp, encode, round to nearest.
+#[must_use]
+pub fn encode_channel16(x: f64, encoding: Encoding) -> u16 {
+    let x = clamp_unit(x);
+    let v = match encoding {
+        Encoding::Srgb => srgb_oetf(x),
+        Encoding::Linear => x,
+    };
+    (v * 65535.0 + 0.5) as u16
+}
+
 /// A linear RGB colour to its three 8-bit levels.
 #[must_use]
 pub fn encode_rgb(c: Rgb, encoding: Encoding) -> [u8; 3] {

@@ -29,7 +29,8 @@
 //! - [`scene`]: scene files (TOML), validated into domain types.
 //! - [`draw`]: text, shapes, plots and layout on tiny-skia.
 //! - [`figures`]: the lecture's figures and their registry.
-//! - [`output`]: PNG encoding and atomic writes.
+//! - [`output`]: PNG and PFM encoding, target checks and atomic writes.
+//! - [`export`]: a rendered scene as PNG (8 or 16 bits), PFM, SVG or PDF.
 //! - [`metrics`]: image error in 8-bit levels, peak memory.
 //! - [`limits`]: every budget and the f32-safe range of values.
 
@@ -38,6 +39,7 @@ pub mod camera;
 pub mod color;
 pub mod draw;
 pub mod error;
+pub mod export;
 pub mod figures;
 pub mod lighting;
 pub mod limits;

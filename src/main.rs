@@ -5,12 +5,14 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use phongfig::draw::markup::plain_text;
+use phongfig::export::{self, ImageFormat};
 use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
-use phongfig::render::{layer_plan, render_layers};
+use phongfig::render::layer_plan;
+use phongfig::scene::LoadOptions;
 use phongfig::{Error, Scene, bench, limits, metrics, output};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -126,11 +128,22 @@ fn parse_scale(s: &str) -> Result<f32, String> {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// The scene file.
+    /// The scene file, or - for standard input (heightmap paths then resolve from the
+    /// current folder).
     scene: PathBuf,
-    /// Output PNG.
+    /// The image: .png, .pfm, .svg or .pdf, by its extension (or --format); - for standard
+    /// output.
     #[arg(short, long, value_name = "OUT.png")]
     output: PathBuf,
+    /// The file format, whatever the extension: png (8-bit), png16 (16-bit), pfm (linear
+    /// floats before clamping), svg or pdf (the image in a page of its size) [default:
+    /// from the extension of --output; png for -].
+    #[arg(long, value_name = "FORMAT", value_parser = parse_image_format)]
+    format: Option<ImageFormat>,
+    /// Pixels per inch: a pHYs chunk in PNGs (so print layouts size the image), the page
+    /// size of SVG and PDF (96 when not given).
+    #[arg(long, value_parser = parse_dpi)]
+    dpi: Option<f32>,
     /// Override [image] width (pixels).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=limits::MAX_SIDE as i64))]
     width: Option<u32>,
@@ -144,12 +157,21 @@ struct RenderArgs {
     #[arg(long, value_enum)]
     model: Option<ModelArg>,
     /// Also write each term alone: OUT.ambient.png, OUT.diffuse.png, OUT.specular.png (and
-    /// OUT.emission.png when a material emits).
+    /// OUT.emission.png when a material emits), in the output's format.
     #[arg(long)]
     terms: bool,
     /// Allow heightmap paths that lead outside the scene file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
+}
+
+fn parse_image_format(s: &str) -> Result<ImageFormat, String> {
+    ImageFormat::from_name(s).ok_or_else(|| format!("`{s}` is not one of png, png16, pfm, svg, pdf"))
+}
+
+fn parse_dpi(s: &str) -> Result<f32, String> {
+    let v: f32 = s.parse().map_err(|e| format!("{e}"))?;
+    if (1.0..=100_000.0).contains(&v) { Ok(v) } else { Err(format!("{v} is not in 1..=100000")) }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -202,8 +224,27 @@ fn main() -> ExitCode {
     }
 }
 
+/// `-`: standard input or output, as ImageMagick and resvg read it.
+fn is_stdio(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
 fn run_render(args: &RenderArgs) -> Result<(), Error> {
-    let (mut scene, inputs) = Scene::load_with_inputs(&args.scene, args.allow_outside_paths)?;
+    let to_stdout = is_stdio(&args.output);
+    if to_stdout && args.terms {
+        return Err(Error::Usage("--terms writes several files: give -o a file name, not -".into()));
+    }
+    let format = match (args.format, to_stdout) {
+        (Some(f), _) => f,
+        (None, true) => ImageFormat::Png,
+        (None, false) => ImageFormat::from_path(&args.output)?,
+    };
+    let (mut scene, inputs) = if is_stdio(&args.scene) {
+        let options = LoadOptions { base_dir: None, allow_outside_paths: args.allow_outside_paths };
+        Scene::from_reader(std::io::stdin().lock(), "<stdin>", &options)?
+    } else {
+        Scene::load_with_inputs(&args.scene, args.allow_outside_paths)?
+    };
     let image = &mut scene.image;
     image.width = args.width.unwrap_or(image.width);
     image.height = args.height.unwrap_or(image.height);
@@ -222,15 +263,22 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
         .map(|l| if l.is_total() { args.output.clone() } else { output::sibling(&args.output, l.name()) })
         .collect();
     // Every target is checked before the render, which may take long.
-    output::check_targets(&paths)?;
-    output::check_not_inputs(&paths, &inputs)?;
-    let images = render_layers(&scene, &layers)?;
-    let files = images
-        .iter()
-        .zip(paths)
-        .map(|(img, path)| Ok((path, output::encode_png(img)?)))
-        .collect::<Result<Vec<_>, Error>>()?;
-    output::write_atomically(&files)
+    if !to_stdout {
+        output::check_targets(&paths)?;
+        output::check_not_inputs(&paths, &inputs)?;
+    }
+    let encoded = export::export(&scene, &layers, format, &export::ExportOptions { dpi: args.dpi })?;
+    if to_stdout {
+        let mut out = std::io::stdout().lock();
+        return match out.write_all(&encoded[0]).and_then(|()| out.flush()) {
+            // A reader that went away (`| head -c 10`) is not an error.
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                Err(Error::Io { path: "-".into(), source: e })
+            }
+            _ => Ok(()),
+        };
+    }
+    output::write_atomically(&paths.into_iter().zip(encoded).collect::<Vec<_>>())
 }
 
 fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
@@ -325,9 +373,19 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         (None, true) => None,
         (None, false) => Some(PathBuf::from("figures/speed-vs-error.png")),
     };
-    if let Some(p) = &plot_path {
-        output::check_targets(std::slice::from_ref(p))?;
-    }
+    let plot_format = match &plot_path {
+        Some(p) => {
+            output::check_targets(std::slice::from_ref(p))?;
+            let ext = p.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
+            Format::from_name(&ext).ok_or_else(|| {
+                Error::Usage(format!(
+                    "{}: the plot is written as .png, .svg or .pdf, not `{ext}`",
+                    p.display()
+                ))
+            })?
+        }
+        None => Format::Png,
+    };
     let options = if args.quick { bench::BenchOptions::quick() } else { bench::BenchOptions::full() };
     let machine = bench::machine();
     // Figures first, while the process holds little else, so the peak memory is theirs.
@@ -355,11 +413,14 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let plot = bench::plot(&rows, &title)?;
     let path = match &plot_path {
         Some(p) => {
-            output::save_png(&plot, p)?;
+            output::write_atomically(&[(
+                p.clone(),
+                figures::encode_canvas(&plot, plot_format, Some(&title))?,
+            )])?;
             p.clone()
         }
         None => {
-            let png = output::encode_png(&plot)?;
+            let png = figures::encode_canvas(&plot, Format::Png, None)?;
             output::save_new_in(&std::env::temp_dir(), "phongfig-speed-vs-error-quick.", ".png", &png)?
         }
     };

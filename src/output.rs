@@ -1,36 +1,126 @@
 //! PNG encoding and safe, atomic file writes: nothing half-written is ever left on disk,
 //! and no existing file is ever missing while it is replaced.
 //!
-//! PNGs are written as 8-bit RGB (the images are opaque) with zlib level 3 and the Sub
-//! filter. Measured on the 14 English figures, one thread: level 3 + Sub takes 62 ms for
+//! PNGs are written as 8-bit RGB (the images are opaque), or 16-bit, with zlib level 3 and
+//! the Sub filter, and with the chunks that say what the levels mean (`sRGB`, or `gAMA`
+//! 1.0 for linear output) and, when asked, how large a pixel is (`pHYs`). Measured on the 14 English figures, one thread: level 3 + Sub takes 62 ms for
 //! 710 KiB, as small as level 6 + adaptive filtering (709 KiB) in 2.4× less time (151 ms);
 //! fdeflate's fast mode takes 19 ms but doubles the size (1360 KiB), and level 9 takes
 //! 446 ms to save 3 % (692 KiB). The criterion benchmark `PNG encoding of fig10` tracks it.
 
+use crate::color::Encoding;
 use crate::error::{Error, Result};
-use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-use image::{ExtendedColorType, ImageEncoder};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use tiny_skia::Pixmap;
 
-/// PNG bytes of an image: RGB when every pixel is opaque, else RGBA (demultiplied).
+/// What a PNG says about its pixels besides the pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PngMeta {
+    /// What the levels mean: an `sRGB` chunk (with the gAMA and cHRM it implies) for sRGB,
+    /// a `gAMA` of 1.0 and sRGB's primaries (`cHRM`) for linear levels, so that viewers do
+    /// not show linear output as sRGB (too dark).
+    pub encoding: Encoding,
+    /// Pixels per inch, written as a `pHYs` chunk so print layouts size the image; none
+    /// when `None`.
+    pub dpi: Option<f32>,
+}
+
+impl Default for PngMeta {
+    /// sRGB, no DPI.
+    fn default() -> Self {
+        PngMeta { encoding: Encoding::Srgb, dpi: None }
+    }
+}
+
+/// PNG bytes of an image: RGB when every pixel is opaque, else RGBA (demultiplied), in
+/// sRGB (an `sRGB` chunk says so) and without DPI.
 ///
 /// # Errors
 /// [`Error::Image`] if the encoder fails (it does not for valid pixmaps).
 pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
+    encode_png_with(pixmap, &PngMeta::default())
+}
+
+/// [`encode_png`] with the chunks `meta` asks for.
+///
+/// # Errors
+/// As [`encode_png`].
+pub fn encode_png_with(pixmap: &Pixmap, meta: &PngMeta) -> Result<Vec<u8>> {
     let opaque = pixmap.pixels().iter().all(|p| p.alpha() == 255);
     let (data, colour) = if opaque {
         let rgb: Vec<u8> = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        (rgb, ExtendedColorType::Rgb8)
+        (rgb, png::ColorType::Rgb)
     } else {
-        (pixmap.clone().take_demultiplied(), ExtendedColorType::Rgba8)
+        (pixmap.clone().take_demultiplied(), png::ColorType::Rgba)
     };
+    write_png(pixmap.width(), pixmap.height(), colour, png::BitDepth::Eight, &data, meta)
+}
+
+/// A 16-bit RGB PNG of `rgb`, three levels per pixel, row-major.
+///
+/// # Errors
+/// [`Error::Image`] if the encoder fails (it does not when `rgb` has 3 × width × height
+/// levels).
+pub fn encode_png16(width: u32, height: u32, rgb: &[u16], meta: &PngMeta) -> Result<Vec<u8>> {
+    let data: Vec<u8> = rgb.iter().flat_map(|v| v.to_be_bytes()).collect();
+    write_png(width, height, png::ColorType::Rgb, png::BitDepth::Sixteen, &data, meta)
+}
+
+/// Zlib level 3 with the Sub filter (see the module docs for the measurement).
+fn write_png(
+    width: u32,
+    height: u32,
+    colour: png::ColorType,
+    depth: png::BitDepth,
+    data: &[u8],
+    meta: &PngMeta,
+) -> Result<Vec<u8>> {
+    let fail = |e: png::EncodingError| Error::Image { path: PathBuf::from("<png>"), message: e.to_string() };
     let mut out = Vec::new();
-    PngEncoder::new_with_quality(&mut out, CompressionType::Level(3), FilterType::Sub)
-        .write_image(&data, pixmap.width(), pixmap.height(), colour)
-        .map_err(|e| Error::Image { path: PathBuf::from("<png>"), message: e.to_string() })?;
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(colour);
+    encoder.set_depth(depth);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_deflate_compression(png::DeflateCompression::Level(3));
+    encoder.set_filter(png::Filter::Sub);
+    match meta.encoding {
+        Encoding::Srgb => encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
+        Encoding::Linear => {
+            encoder.set_source_gamma(png::ScaledFloat::new(1.0));
+            encoder.set_source_chromaticities(png::SourceChromaticities::new(
+                (0.3127, 0.3290),
+                (0.64, 0.33),
+                (0.30, 0.60),
+                (0.15, 0.06),
+            ));
+        }
+    }
+    if let Some(dpi) = meta.dpi.filter(|d| d.is_finite() && *d > 0.0) {
+        let per_metre = (f64::from(dpi) / 0.0254).round() as u32;
+        encoder.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: per_metre,
+            yppu: per_metre,
+            unit: png::Unit::Meter,
+        }));
+    }
+    let mut writer = encoder.write_header().map_err(fail)?;
+    writer.write_image_data(data).map_err(fail)?;
+    writer.finish().map_err(fail)?;
     Ok(out)
+}
+
+/// A PFM (portable float map) of linear RGB: `PF`, the size, a negative scale for
+/// little-endian floats, then the rows bottom to top. Written by hand: the format is a
+/// three-line header and the floats, and no crate the build already has writes it.
+#[must_use]
+pub fn encode_pfm(width: u32, height: u32, rgb: &[f32]) -> Vec<u8> {
+    let mut out = format!("PF\n{width} {height}\n-1.0\n").into_bytes();
+    let row = 3 * width as usize;
+    for line in rgb.chunks_exact(row.max(1)).rev() {
+        out.extend(line.iter().flat_map(|v| v.to_le_bytes()));
+    }
+    out
 }
 
 /// Refuses targets that cannot be written before any work is done: a folder that does not
@@ -450,6 +540,52 @@ mod tests {
         let mode = |n: &str| std::fs::metadata(dir.join(n)).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode("ours"), mode("plain"));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The chunk types of a PNG, in order.
+    fn chunks(png: &[u8]) -> Vec<String> {
+        let (mut at, mut out) = (8, Vec::new());
+        while at + 8 <= png.len() {
+            let len = u32::from_be_bytes(png[at..at + 4].try_into().unwrap()) as usize;
+            out.push(String::from_utf8_lossy(&png[at + 4..at + 8]).into_owned());
+            at += 12 + len;
+        }
+        out
+    }
+
+    #[test]
+    fn pngs_say_what_their_levels_mean_and_how_large_a_pixel_is() {
+        let p = Pixmap::new(3, 2).unwrap();
+        let srgb = encode_png(&p).unwrap();
+        assert!(chunks(&srgb).contains(&"sRGB".to_owned()), "{:?}", chunks(&srgb));
+        assert!(!chunks(&srgb).contains(&"pHYs".to_owned()));
+        let linear = encode_png_with(&p, &PngMeta { encoding: Encoding::Linear, dpi: Some(192.0) }).unwrap();
+        let c = chunks(&linear);
+        assert!(
+            c.contains(&"gAMA".to_owned())
+                && c.contains(&"cHRM".to_owned())
+                && !c.contains(&"sRGB".to_owned()),
+            "{c:?}"
+        );
+        let decoder = png::Decoder::new(std::io::Cursor::new(&linear)).read_info().unwrap();
+        let info = decoder.info();
+        assert_eq!(info.gama_chunk, Some(png::ScaledFloat::new(1.0)));
+        // 192 dpi = 7559 pixels per metre.
+        assert_eq!(info.pixel_dims.map(|d| (d.xppu, d.unit)), Some((7559, png::Unit::Meter)));
+    }
+
+    #[test]
+    fn png16_and_pfm_keep_more_than_8_bits() {
+        let png = encode_png16(2, 1, &[0, 1, 65535, 257, 1000, 2], &PngMeta::default()).unwrap();
+        let img = image::load_from_memory(&png).unwrap().into_rgb16();
+        assert_eq!(img.get_pixel(0, 0).0, [0, 1, 65535]);
+        assert_eq!(img.get_pixel(1, 0).0, [257, 1000, 2]);
+        let pfm = encode_pfm(1, 2, &[0.5, 0.25, 2.0, 1.0, 0.0, -0.0]);
+        let header = b"PF\n1 2\n-1.0\n";
+        assert_eq!(&pfm[..header.len()], header);
+        // Bottom row first.
+        assert_eq!(&pfm[header.len()..header.len() + 4], &1.0f32.to_le_bytes());
+        assert_eq!(pfm.len(), header.len() + 6 * 4);
     }
 
     #[test]

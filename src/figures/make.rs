@@ -10,6 +10,7 @@ use super::{Figure, Lang, Options, REGISTRY, common, find};
 use crate::draw::markup::plain_text;
 use crate::draw::{Canvas, PdfDocument};
 use crate::error::{Error, Result};
+use crate::output::{PngMeta, encode_png_with};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -129,23 +130,35 @@ fn build_job(
     formats
         .iter()
         .map(|&format| {
-            let bytes = match (format, &raster, &vector) {
-                (Format::Png, Some(canvas), _) => crate::output::encode_png(&pixmap(job.figure, canvas)?)?,
-                (Format::Svg, _, Some(canvas)) => canvas.to_svg(Some(&title))?.into_bytes(),
-                (Format::Pdf, _, Some(canvas)) => canvas.to_pdf(Some(&title))?,
-                _ => unreachable!("each format's drawing was made above"),
-            };
+            let canvas = if format == Format::Png { &raster } else { &vector };
+            let canvas = canvas.as_ref().expect("each format's drawing was made above");
+            let bytes = encode_canvas(canvas, format, Some(&title))?;
             Ok((job.path(format), bytes))
         })
         .collect()
 }
 
-fn pixmap(figure: &Figure, canvas: &Canvas) -> Result<crate::draw::Pixmap> {
-    let (w, h) = canvas.device_size();
-    canvas.to_pixmap().ok_or_else(|| Error::TooLarge {
-        what: figure.id.into(),
-        reason: format!("{w}×{h} pixels cannot be allocated"),
-    })
+/// A drawing's file in `format`: a PNG at the canvas's scale (its `pHYs` chunk says
+/// 96 × scale pixels an inch, so a `--scale 2` figure prints at the size of a scale-1 one),
+/// or an SVG or PDF titled `title`.
+///
+/// # Errors
+/// [`Error::TooLarge`] when the PNG's pixels cannot be allocated, and encoding errors.
+pub fn encode_canvas(canvas: &Canvas, format: Format, title: Option<&str>) -> Result<Vec<u8>> {
+    match format {
+        Format::Png => {
+            let (w, h) = canvas.device_size();
+            let too_large = || Error::TooLarge {
+                what: "figure".into(),
+                reason: format!("{w}×{h} pixels cannot be allocated"),
+            };
+            let pixmap = canvas.to_pixmap().ok_or_else(too_large)?;
+            let meta = PngMeta { dpi: Some(96.0 * canvas.scale()), ..PngMeta::default() };
+            encode_png_with(&pixmap, &meta)
+        }
+        Format::Svg => Ok(canvas.to_svg(title)?.into_bytes()),
+        Format::Pdf => canvas.to_pdf(title),
+    }
 }
 
 /// One PDF of `figures` in `lang`, a page each with its number and the lecture's caption

@@ -26,7 +26,7 @@ mod make;
 use crate::draw::{Canvas, Pixmap};
 use crate::error::{Error, Result};
 
-pub use make::{Format, Job, Timing, build, jobs, sheet, time_builds};
+pub use make::{Format, Job, Timing, build, encode_canvas, jobs, sheet, time_builds};
 
 /// Language of a figure's text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

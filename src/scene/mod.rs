@@ -160,6 +160,29 @@ impl Scene {
         file::load(path, allow_outside_paths).map(|(scene, _)| scene)
     }
 
+    /// Reads a scene from `reader` (standard input, say: at most
+    /// [`crate::limits::MAX_SCENE_BYTES`] are read, whatever it holds) and validates it;
+    /// `name` is used in messages. Returns the scene and the heightmaps it read.
+    ///
+    /// # Errors
+    /// As [`Scene::from_toml`], [`crate::Error::Invalid`] past the size limit and
+    /// [`crate::Error::Io`] when reading fails.
+    pub fn from_reader(
+        reader: impl std::io::Read,
+        name: &str,
+        options: &LoadOptions,
+    ) -> crate::Result<(Scene, Vec<std::path::PathBuf>)> {
+        let bytes = file::read_limited(reader, crate::limits::MAX_SCENE_BYTES).map_err(|e| match e {
+            file::Bounded::Io(source) => crate::Error::Io { path: name.into(), source },
+            file::Bounded::TooLong => crate::Error::Invalid {
+                file: name.to_owned(),
+                key: "(file)".into(),
+                message: format!("is over the limit of {} bytes", crate::limits::MAX_SCENE_BYTES),
+            },
+        })?;
+        file::parse_text(&bytes, name, options)
+    }
+
     /// [`Scene::load`], and every file it read: the scene file, then its heightmaps (so
     /// that an output can be refused when it is one of them).
     ///

@@ -246,3 +246,89 @@ fn figures_are_found_by_number_or_unique_prefix_and_listed_in_the_language_asked
     );
     assert!(list.contains("png, svg, pdf"), "{list}");
 }
+
+#[test]
+fn dash_is_standard_input_for_the_scene_and_standard_output_for_the_image() {
+    let scene = std::fs::read(crate::support::root().join("scenes/sphere.toml")).unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_phongfig"))
+        .args(["render", "-", "-o", "-", "--width", "32", "--height", "24"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(&mut child.stdin.take().unwrap(), &scene).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::load_from_memory(&o.stdout).unwrap();
+    assert_eq!((img.width(), img.height()), (32, 24));
+    let o = phongfig(&["render", "scenes/sphere.toml", "-o", "-", "--terms"]);
+    assert!(!o.status.success() && stderr(&o).contains("--terms"), "{}", stderr(&o));
+}
+
+#[test]
+fn the_output_format_comes_from_the_extension_or_format() {
+    let dir = Scratch::new("formats");
+    let run = |out: &str, extra: &[&str]| {
+        let path = dir.path(out);
+        let mut args = vec![
+            "render",
+            "scenes/sphere.toml",
+            "-o",
+            path.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "16",
+        ];
+        args.extend_from_slice(extra);
+        (phongfig(&args), path)
+    };
+    let (o, svg) = run("a.svg", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<?xml"));
+    let (o, pdf) = run("a.pdf", &[]);
+    assert!(o.status.success() && std::fs::read(&pdf).unwrap().starts_with(b"%PDF"), "{}", stderr(&o));
+    let (o, pfm) = run("a.pfm", &[]);
+    assert!(
+        o.status.success() && std::fs::read(&pfm).unwrap().starts_with(b"PF\n16 16\n-1.0\n"),
+        "{}",
+        stderr(&o)
+    );
+    let (o, png16) = run("b.png", &["--format", "png16"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(matches!(image::open(&png16).unwrap(), image::DynamicImage::ImageRgb16(_)));
+    for bad in ["a.jpg", "a.webp", "noext"] {
+        let (o, path) = run(bad, &[]);
+        assert!(
+            !o.status.success() && stderr(&o).contains(".png, .pfm, .svg or .pdf"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+        assert!(!path.exists());
+    }
+    let o =
+        phongfig(&["bench", "--quick", "--figure-runs", "0", "--plot", dir.path("p.svg").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(dir.path("p.svg")).unwrap().contains("<svg"));
+}
+
+#[test]
+fn pngs_carry_their_colour_meaning_and_dpi() {
+    let dir = Scratch::new("png-chunks");
+    let scene = dir.write("lin.toml", "[image]\nwidth = 8\nheight = 8\nencoding = \"linear\"\n[[sphere]]\n");
+    let out = dir.path("lin.png");
+    let o = phongfig(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--dpi", "300"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+    assert_eq!(reader.info().gama_chunk, Some(png::ScaledFloat::new(1.0)), "linear output says gamma 1");
+    assert!(reader.info().srgb.is_none());
+    assert_eq!(reader.info().pixel_dims.map(|d| d.xppu), Some(11811), "300 dpi");
+    let o = phongfig(&["figures", "--only", "4", "--scale", "2", "--out", dir.0.to_str().unwrap()]);
+    assert!(o.status.success());
+    let bytes = std::fs::read(dir.path("fig04-angular-falloff.png")).unwrap();
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+    assert!(reader.info().srgb.is_some());
+    assert_eq!(reader.info().pixel_dims.map(|d| d.xppu), Some(7559), "scale 2 = 192 dpi");
+}

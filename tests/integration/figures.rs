@@ -12,9 +12,8 @@
 //! images). A missing reference fails unless blessing.
 
 use crate::support::root;
-use phongfig::figures::{Lang, Options, registry};
+use phongfig::figures::{Format, Lang, Options, encode_canvas, registry};
 use phongfig::metrics::{compare, diff_strip};
-use phongfig::output::encode_png;
 use std::path::PathBuf;
 
 /// Channel difference above which a pixel counts as differing.
@@ -30,8 +29,9 @@ fn check(lang: Lang, sub: &str) {
     let mut failures = Vec::new();
     for figure in registry() {
         let options = Options { lang, ..Options::default() };
-        let image = figure.render(&options).unwrap_or_else(|e| panic!("{}: {e}", figure.id));
-        let png = encode_png(&image).unwrap();
+        // The bytes `phongfig figures` writes.
+        let canvas = figure.draw(&options).unwrap_or_else(|e| panic!("{}: {e}", figure.id));
+        let png = encode_canvas(&canvas, Format::Png, None).unwrap();
         let reference: PathBuf = root().join("figures").join(sub).join(format!("{}.png", figure.id));
         if bless {
             std::fs::create_dir_all(reference.parent().unwrap()).unwrap();
