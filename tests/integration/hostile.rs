@@ -19,7 +19,8 @@ fn an_output_that_is_the_scene_file_or_a_heightmap_is_refused_by_identity() {
     let sub = dir.path("sub");
     std::fs::create_dir(&sub).unwrap();
     for out in [scene.clone(), dir.path("sub/../s.toml")] {
-        let o = phongfig(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        // --format, or the extension alone would refuse `.toml`.
+        let o = phongfig(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--format", "png"]);
         assert!(!o.status.success(), "{}", out.display());
         assert!(stderr(&o).contains("an input of this run"), "{}", stderr(&o));
     }
