@@ -50,6 +50,15 @@ enum Command {
     /// and peak memory of `phongfig figures`. Prints a Markdown table and writes a
     /// speed-against-error plot.
     Bench(BenchArgs),
+    /// Print a shell completion script: phongfig completions bash > /etc/bash_completion.d/phongfig
+    /// (zsh: into a folder of $fpath as _phongfig; fish: ~/.config/fish/completions/phongfig.fish).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff): phongfig man > phongfig.1; man ./phongfig.1
+    Man,
 }
 
 #[derive(clap::Args)]
@@ -214,6 +223,18 @@ fn main() -> ExitCode {
         Command::Render(args) => run_render(&args),
         Command::Figures(args) => run_figures(&args),
         Command::Bench(args) => run_bench(&args),
+        Command::Completions { shell } => {
+            let mut buf = Vec::new();
+            clap_complete::generate(
+                shell,
+                &mut <Cli as clap::CommandFactory>::command(),
+                "phongfig",
+                &mut buf,
+            );
+            out!("{}", String::from_utf8_lossy(&buf));
+            Ok(())
+        }
+        Command::Man => run_man(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -227,6 +248,15 @@ fn main() -> ExitCode {
 /// `-`: standard input or output, as ImageMagick and resvg read it.
 fn is_stdio(path: &Path) -> bool {
     path.as_os_str() == "-"
+}
+
+fn run_man() -> Result<(), Error> {
+    let mut buf = Vec::new();
+    clap_mangen::Man::new(<Cli as clap::CommandFactory>::command())
+        .render(&mut buf)
+        .map_err(|source| Error::Io { path: "-".into(), source })?;
+    out!("{}", String::from_utf8_lossy(&buf));
+    Ok(())
 }
 
 fn run_render(args: &RenderArgs) -> Result<(), Error> {

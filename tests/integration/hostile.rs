@@ -20,7 +20,8 @@ fn an_output_that_is_the_scene_file_or_a_heightmap_is_refused_by_identity() {
     std::fs::create_dir(&sub).unwrap();
     for out in [scene.clone(), dir.path("sub/../s.toml")] {
         // --format, or the extension alone would refuse `.toml`.
-        let o = phongfig(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--format", "png"]);
+        let o =
+            phongfig(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--format", "png"]);
         assert!(!o.status.success(), "{}", out.display());
         assert!(stderr(&o).contains("an input of this run"), "{}", stderr(&o));
     }
