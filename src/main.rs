@@ -50,6 +50,15 @@ enum Command {
     /// and peak memory of `phongfig figures`. Prints a Markdown table and writes a
     /// speed-against-error plot.
     Bench(BenchArgs),
+    /// Compare two images the way the snapshot tests do, for testing another renderer (a GPU
+    /// shader, an engine's Phong material) against phongfig's references.
+    ///
+    /// A pixel differs when a channel (alpha included) is off by more than --max levels; the
+    /// images match when at most --percent of their pixels differ. Prints the largest
+    /// difference, the RMS and the share of differing pixels. Exit status: 0 when they
+    /// match, 1 when they do not, 2 when they cannot be compared (unreadable, or of
+    /// different sizes).
+    Compare(CompareArgs),
     /// Print a shell completion script: phongfig completions bash > /etc/bash_completion.d/phongfig
     /// (zsh: into a folder of $fpath as _phongfig; fish: ~/.config/fish/completions/phongfig.fish).
     Completions {
@@ -59,6 +68,28 @@ enum Command {
     },
     /// Print the manual page (roff): phongfig man > phongfig.1; man ./phongfig.1
     Man,
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// The reference image (PNG).
+    expected: PathBuf,
+    /// The image to check (PNG).
+    actual: PathBuf,
+    /// Levels a channel may be off before its pixel counts as differing.
+    #[arg(long, default_value_t = 2)]
+    max: u8,
+    /// Percent of pixels that may differ.
+    #[arg(long, default_value_t = 0.05, value_parser = parse_percent)]
+    percent: f64,
+    /// Also write expected | difference ×8 | actual, side by side, to this PNG.
+    #[arg(long, value_name = "OUT.png")]
+    diff: Option<PathBuf>,
+}
+
+fn parse_percent(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if (0.0..=100.0).contains(&v) { Ok(v) } else { Err(format!("{v} is not in 0..=100")) }
 }
 
 #[derive(clap::Args)]
@@ -235,6 +266,16 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Man => run_man(),
+        Command::Compare(args) => {
+            return match run_compare(&args) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::from(1),
+                Err(e) => {
+                    errln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            };
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -248,6 +289,51 @@ fn main() -> ExitCode {
 /// `-`: standard input or output, as ImageMagick and resvg read it.
 fn is_stdio(path: &Path) -> bool {
     path.as_os_str() == "-"
+}
+
+/// True when the images match within the tolerance.
+fn run_compare(args: &CompareArgs) -> Result<bool, Error> {
+    if let Some(d) = &args.diff {
+        output::check_targets(std::slice::from_ref(d))?;
+    }
+    let read = |p: &Path| {
+        let bad = |message: String| Error::Image { path: p.to_owned(), message };
+        let bytes = std::fs::read(p).map_err(|source| Error::Io { path: p.to_owned(), source })?;
+        image::load_from_memory(&bytes).map(|i| i.into_rgba8()).map_err(|e| bad(e.to_string()))
+    };
+    let (expected, actual) = (read(&args.expected)?, read(&args.actual)?);
+    let c = metrics::compare(&expected, &actual, args.max).ok_or_else(|| {
+        Error::Usage(format!(
+            "the images differ in size: {} is {}×{}, {} is {}×{}",
+            args.expected.display(),
+            expected.width(),
+            expected.height(),
+            args.actual.display(),
+            actual.width(),
+            actual.height()
+        ))
+    })?;
+    if let Some(d) = &args.diff {
+        let strip = metrics::diff_strip(&expected, &actual);
+        let mut png = Vec::new();
+        strip
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .map_err(|e| Error::Image { path: d.clone(), message: e.to_string() })?;
+        output::write_atomically(&[(d.clone(), png)])?;
+    }
+    let ok = c.passes(args.percent / 100.0);
+    outln!(
+        "max {} levels, RMS {:.3}, {:.4} % of pixels over {} levels ({} of {}): {} ({} % allowed)",
+        c.max,
+        c.rms,
+        100.0 * c.share(),
+        args.max,
+        c.differing,
+        c.pixels,
+        if ok { "match" } else { "DIFFERENT" },
+        args.percent
+    );
+    Ok(ok)
 }
 
 fn run_man() -> Result<(), Error> {

@@ -332,3 +332,31 @@ fn pngs_carry_their_colour_meaning_and_dpi() {
     assert!(reader.info().srgb.is_some());
     assert_eq!(reader.info().pixel_dims.map(|d| d.xppu), Some(7559), "scale 2 = 192 dpi");
 }
+
+#[test]
+fn compare_exits_0_within_the_tolerance_1_outside_and_2_when_it_cannot_compare() {
+    let dir = Scratch::new("compare");
+    let a = crate::support::root().join("figures/fig04-angular-falloff.png");
+    let img = image::open(&a).unwrap().into_rgba8();
+    let mut changed = img.clone();
+    for x in 0..300 {
+        changed.get_pixel_mut(x, 100).0[0] ^= 0x80; // 300 pixels, 0.07 %
+    }
+    let b = dir.path("b.png");
+    changed.save(&b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let same = phongfig(&["compare", a, a]);
+    assert_eq!(same.status.code(), Some(0), "{}", stderr(&same));
+    assert!(String::from_utf8_lossy(&same.stdout).contains("max 0 levels"));
+    let diff = dir.path("strip.png");
+    let o = phongfig(&["compare", a, b, "--diff", diff.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("300 of"), "{}", String::from_utf8_lossy(&o.stdout));
+    let strip = image::open(&diff).unwrap();
+    assert_eq!((strip.width(), strip.height()), (3 * img.width(), img.height()));
+    assert_eq!(phongfig(&["compare", a, b, "--percent", "0.1"]).status.code(), Some(0));
+    let other = crate::support::root().join("figures/fig02-vectors.png");
+    let o = phongfig(&["compare", a, other.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("differ in size"), "{}", stderr(&o));
+}
