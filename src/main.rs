@@ -9,7 +9,7 @@ use phongfig::export::{self, ImageFormat};
 use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
 use phongfig::render::layer_plan;
-use phongfig::scene::LoadOptions;
+use phongfig::scene::{LoadOptions, Override};
 use phongfig::{Error, Scene, bench, limits, metrics, output};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -203,6 +203,11 @@ struct RenderArgs {
     /// Allow heightmap paths that lead outside the scene file's folder.
     #[arg(long)]
     allow_outside_paths: bool,
+    /// Override a scene key by its key path, as errors print it, with a TOML value:
+    /// light[0].focus=8, sphere[1].material.shininess=128, model=phong, camera.eye=[0,-6,3].
+    /// Repeatable; checked exactly like the file.
+    #[arg(long, value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 fn parse_image_format(s: &str) -> Result<ImageFormat, String> {
@@ -355,11 +360,12 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
         (None, true) => ImageFormat::Png,
         (None, false) => ImageFormat::from_path(&args.output)?,
     };
+    let overrides = args.set.iter().map(|s| Override::parse(s, "--set")).collect::<Result<Vec<_>, _>>()?;
+    let options = LoadOptions { base_dir: None, allow_outside_paths: args.allow_outside_paths, overrides };
     let (mut scene, inputs) = if is_stdio(&args.scene) {
-        let options = LoadOptions { base_dir: None, allow_outside_paths: args.allow_outside_paths };
         Scene::from_reader(std::io::stdin().lock(), "<stdin>", &options)?
     } else {
-        Scene::load_with_inputs(&args.scene, args.allow_outside_paths)?
+        Scene::load_with_inputs(&args.scene, &options)?
     };
     let image = &mut scene.image;
     image.width = args.width.unwrap_or(image.width);

@@ -15,6 +15,6 @@ pub fn options() -> &'static LoadOptions {
         std::fs::write(dir.join("heightmap.png"), include_bytes!("../../scenes/heightmap.png")).unwrap();
         std::fs::write(dir.join("sub/heightmap.png"), include_bytes!("../../scenes/heightmap.png")).unwrap();
         std::fs::write(dir.join("not.png"), b"not a png\n").unwrap();
-        LoadOptions { base_dir: Some(PathBuf::from(dir)), allow_outside_paths: false }
+        LoadOptions { base_dir: Some(PathBuf::from(dir)), ..LoadOptions::default() }
     })
 }

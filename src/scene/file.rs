@@ -6,6 +6,7 @@
 //! Errors name the file, the key path (`light[2].direction`) and, for TOML and type errors,
 //! the line and column.
 
+use super::overrides::Override;
 use super::{Antialias, ImageSettings, Object, Scene, Shading, default_camera, rules};
 use crate::camera::{Camera, Projection};
 use crate::color::Encoding;
@@ -20,18 +21,21 @@ use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-/// Where a scene's relative paths (heightmaps) are resolved and whether they may leave it.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+/// Where a scene's relative paths (heightmaps) are resolved, whether they may leave it,
+/// and the keys the command line overrides.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoadOptions {
     /// Folder that relative paths are relative to; `None` is the current folder.
     pub base_dir: Option<PathBuf>,
     /// Allow heightmap paths that resolve outside `base_dir` (absolute paths, `..`, links).
     pub allow_outside_paths: bool,
+    /// `--set KEY=VALUE` overrides, applied in order to the file before it is read.
+    pub overrides: Vec<Override>,
 }
 
 /// Reads a scene file (at most [`limits::MAX_SCENE_BYTES`]) and validates it; returns the
 /// scene and every file it read (the scene file first, then its heightmaps).
-pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<(Scene, Vec<PathBuf>)> {
+pub(super) fn load(path: &Path, options: &LoadOptions) -> Result<(Scene, Vec<PathBuf>)> {
     let name = path.display().to_string();
     let bytes = read_bounded(path, limits::MAX_SCENE_BYTES).map_err(|e| match e {
         Bounded::Io(source) => Error::Io { path: path.to_owned(), source },
@@ -42,7 +46,7 @@ pub(super) fn load(path: &Path, allow_outside_paths: bool) -> Result<(Scene, Vec
         },
     })?;
     let base_dir = path.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
-    let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), allow_outside_paths };
+    let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), ..options.clone() };
     let (scene, mut inputs) = parse_text(&bytes, &name, &options)?;
     inputs.insert(0, path.to_owned());
     Ok((scene, inputs))
@@ -104,13 +108,23 @@ fn parse_with_inputs(text: &str, name: &str, options: &LoadOptions) -> Result<(S
         Error::Syntax { file: name.into(), line, column, key, message }
     };
     let de = toml::Deserializer::parse(text).map_err(|e| syntax(e, String::new()))?;
-    let file: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let key = e.path().to_string();
-        let key = if key == "." { String::new() } else { key };
-        syntax(e.into_inner(), key)
-    })?;
+    let from_text = |de| {
+        serde_path_to_error::deserialize::<_, SceneFile>(de).map_err(|e| {
+            let key = e.path().to_string();
+            let key = if key == "." { String::new() } else { key };
+            syntax(e.into_inner(), key)
+        })
+    };
+    let file = if options.overrides.is_empty() {
+        from_text(de)?
+    } else {
+        with_overrides(text, name, &options.overrides, || {
+            from_text(toml::Deserializer::parse(text).map_err(|e| syntax(e, String::new()))?)
+        })?
+    };
     let v = Validator {
         file: name,
+        overrides: &options.overrides,
         options,
         heightmap_pixels: Cell::new(0),
         inputs: RefCell::new(Vec::new()),
@@ -118,6 +132,31 @@ fn parse_with_inputs(text: &str, name: &str, options: &LoadOptions) -> Result<(S
     };
     let scene = v.scene(file)?;
     Ok((scene, v.inputs.into_inner()))
+}
+
+/// The file with `overrides` applied to its table. A type error at an overridden key names
+/// the override; one elsewhere is the file's own, reported with its line by `located`.
+fn with_overrides(
+    text: &str,
+    name: &str,
+    overrides: &[Override],
+    located: impl FnOnce() -> Result<SceneFile>,
+) -> Result<SceneFile> {
+    let mut table: toml::Table = match text.parse() {
+        Ok(t) => t,
+        Err(_) => return located(),
+    };
+    for o in overrides {
+        o.apply(&mut table)?;
+    }
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let key = e.path().to_string();
+        let message = readable(&key, e.inner().message().trim(), None);
+        match overrides.iter().rev().find(|o| o.covers(&key)) {
+            Some(o) => Error::Invalid { file: o.source.clone(), key, message },
+            None => located().err().unwrap_or(Error::Invalid { file: name.to_owned(), key, message }),
+        }
+    })
 }
 
 /// The tables of a scene file, which `[[…]]` (an array of tables) cannot stand for.
@@ -417,6 +456,8 @@ impl<'de> Visitor<'de> for ColourVisitor {
 
 struct Validator<'a> {
     file: &'a str,
+    /// Errors at these keys name the override, not the file.
+    overrides: &'a [Override],
     options: &'a LoadOptions,
     /// Heightmap pixels read so far: all of a scene's heightmaps share one budget.
     heightmap_pixels: Cell<u64>,
@@ -429,13 +470,21 @@ struct Validator<'a> {
 type Key<'k> = &'k str;
 
 impl Validator<'_> {
-    fn invalid(&self, key: Key, message: impl Into<String>) -> Error {
-        Error::Invalid { file: self.file.into(), key: key.into(), message: message.into() }
+    /// The file, or the last override that set `key` or a key above it.
+    fn source(&self, key: Key) -> &str {
+        self.overrides.iter().rev().find(|o| o.covers(key)).map_or(self.file, |o| o.source.as_str())
     }
 
-    /// A broken rule as an error of this file.
+    fn invalid(&self, key: Key, message: impl Into<String>) -> Error {
+        Error::Invalid { file: self.source(key).into(), key: key.into(), message: message.into() }
+    }
+
+    /// A broken rule as an error of this file (or of the override that set the key).
     fn rule(&self, r: rules::Rule) -> Result<()> {
-        r.map_err(|v| v.in_source(self.file))
+        r.map_err(|v| {
+            let source = self.source(&v.key).to_owned();
+            v.in_source(&source)
+        })
     }
 
     fn scene(&self, f: SceneFile) -> Result<Scene> {
@@ -725,7 +774,10 @@ impl Validator<'_> {
     }
 
     fn rule_value<T>(&self, r: std::result::Result<T, rules::Violation>) -> Result<T> {
-        r.map_err(|v| v.in_source(self.file))
+        r.map_err(|v| {
+            let source = self.source(&v.key).to_owned();
+            v.in_source(&source)
+        })
     }
 
     /// An angle given in degrees (a number), in radians.

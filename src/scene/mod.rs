@@ -7,6 +7,7 @@
 
 pub mod file;
 mod heightmap;
+pub mod overrides;
 pub mod rules;
 
 use crate::camera::{Camera, Projection};
@@ -16,6 +17,7 @@ use crate::surface::Surface;
 use glam::DVec3;
 
 pub use file::LoadOptions;
+pub use overrides::Override;
 pub use rules::Violation;
 
 /// Where a polygonal sphere's lighting is evaluated (the lesson of figures 1 and 12).
@@ -157,7 +159,8 @@ impl Scene {
     /// # Errors
     /// As [`Scene::from_toml`], and [`crate::Error::Io`] when the file cannot be read.
     pub fn load(path: &std::path::Path, allow_outside_paths: bool) -> crate::Result<Scene> {
-        file::load(path, allow_outside_paths).map(|(scene, _)| scene)
+        file::load(path, &LoadOptions { allow_outside_paths, ..LoadOptions::default() })
+            .map(|(scene, _)| scene)
     }
 
     /// Reads a scene from `reader` (standard input, say: at most
@@ -183,15 +186,16 @@ impl Scene {
         file::parse_text(&bytes, name, options)
     }
 
-    /// [`Scene::load`], and every file it read: the scene file, then its heightmaps (so
+    /// [`Scene::load`] with `options` (its overrides; its `base_dir` is the file's folder,
+    /// whatever it says), and every file it read: the scene file, then its heightmaps (so
     /// that an output can be refused when it is one of them).
     ///
     /// # Errors
     /// As [`Scene::load`].
     pub fn load_with_inputs(
         path: &std::path::Path,
-        allow_outside_paths: bool,
+        options: &LoadOptions,
     ) -> crate::Result<(Scene, Vec<std::path::PathBuf>)> {
-        file::load(path, allow_outside_paths)
+        file::load(path, options)
     }
 }

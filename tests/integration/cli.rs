@@ -360,3 +360,38 @@ fn compare_exits_0_within_the_tolerance_1_outside_and_2_when_it_cannot_compare()
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("differ in size"), "{}", stderr(&o));
 }
+
+#[test]
+fn set_overrides_any_key_and_is_checked_like_the_file() {
+    let dir = Scratch::new("set");
+    let out = dir.path("o.png");
+    let out = out.to_str().unwrap();
+    let scene = "scenes/spotlights.toml";
+    let run = |sets: &[&str]| {
+        let mut args = vec!["render", scene, "-o", out, "--width", "48", "--height", "32"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        phongfig(&args)
+    };
+    let base = run(&[]);
+    assert!(base.status.success(), "{}", stderr(&base));
+    let plain = std::fs::read(out).unwrap();
+    let o = run(&["light[0].focus=80", "model=phong", "camera.eye=[0,-6,3]"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(out).unwrap(), plain, "the overrides changed nothing");
+    for (set, words) in [
+        ("light[9].focus=8", &["--set light[9].focus=8", "does not exist"][..]),
+        ("light[0].focus=-1", &["--set light[0].focus=-1: light[0].focus", "negative"]),
+        ("light[0].focsu=1", &["--set light[0].focsu=1", "unknown field `focsu`"]),
+        ("camera.eye=[0,-6]", &["camera.eye", "2 elements"]),
+        ("focus", &["--set focus", "KEY=VALUE"]),
+    ] {
+        let o = run(&[set]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{set}");
+        for w in words {
+            assert!(err.contains(w), "{set}: {err:?} lacks {w:?}");
+        }
+    }
+}

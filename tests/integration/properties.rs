@@ -827,7 +827,7 @@ proptest! {
     /// `render_scene` fuzz target's job: some accepted scenes hang (see regressions.rs).
     #[test]
     fn scene_parsing_never_panics(text in toml_ish()) {
-        let options = LoadOptions { base_dir: Some(crate::support::root().join("scenes")), allow_outside_paths: false };
+        let options = LoadOptions { base_dir: Some(crate::support::root().join("scenes")), ..LoadOptions::default() };
         let _ = Scene::from_toml(&text, "prop.toml", &options);
     }
 }

@@ -259,7 +259,11 @@ fn heightmap_paths_stay_inside_the_scene_folder() {
     img.save(dir.join("outside.png")).unwrap();
     img.save(inner.join("inside.png")).unwrap();
     let scene = |p: &str| format!("[[heightfield]]\nkind = \"image\"\nimage = \"{p}\"\nheight_scale = 0.5");
-    let opts = |allow| LoadOptions { base_dir: Some(inner.clone()), allow_outside_paths: allow };
+    let opts = |allow| LoadOptions {
+        base_dir: Some(inner.clone()),
+        allow_outside_paths: allow,
+        ..LoadOptions::default()
+    };
     let ok = parse(&scene("inside.png"), "s.toml", &opts(false)).unwrap();
     let Surface::Heightfield(h) = &ok.objects[0].surface else { panic!() };
     let HeightKind::Image(map) = &h.kind else { panic!() };
