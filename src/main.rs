@@ -50,6 +50,16 @@ enum Command {
     /// and peak memory of `phongfig figures`. Prints a Markdown table and writes a
     /// speed-against-error plot.
     Bench(BenchArgs),
+    /// Figure 10's sum for your scene: each term it produces rendered alone, joined by + and
+    /// =, under its formula (with the scene's specular model). PNG, SVG or PDF by the
+    /// extension of -o.
+    Terms(TermsArgs),
+    /// A comparison figure from your scene: one --vary gives a row of panels, two give rows ×
+    /// columns, each the scene with those values, headed by the lecture's symbols
+    /// (α = 8 for shininess, θ_outer = 20° for outer_angle_deg). --delta adds ΔRMS against
+    /// the first panel of each row, --profile ROW the brightness along one image row,
+    /// --animate the same sweep as an animated PNG. At most 64 panels.
+    Grid(GridArgs),
     /// Compare two images the way the snapshot tests do, for testing another renderer (a GPU
     /// shader, an engine's Phong material) against phongfig's references.
     ///
@@ -68,6 +78,70 @@ enum Command {
     },
     /// Print the manual page (roff): phongfig man > phongfig.1; man ./phongfig.1
     Man,
+}
+
+#[derive(clap::Args)]
+struct FigureFromScene {
+    /// The scene file.
+    scene: PathBuf,
+    /// Override a scene key, as `render --set` does (repeatable).
+    #[arg(long, value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Language of the figure's own words: en or ru.
+    #[arg(long, value_enum, default_value = "en")]
+    lang: OneLang,
+    /// A caption under the figure (markup: $…$ for math).
+    #[arg(long, value_name = "TEXT")]
+    caption: Option<String>,
+    /// Device pixels per logical unit of a PNG, 0.25 to 8.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
+    scale: f32,
+    /// Device pixels per unit of the rendered panels in SVG and PDF, 0.25 to 8.
+    #[arg(long, default_value_t = 2.0, value_parser = parse_scale)]
+    raster_scale: f32,
+    /// Allow heightmap paths that lead outside the scene file's folder.
+    #[arg(long)]
+    allow_outside_paths: bool,
+}
+
+#[derive(clap::Args)]
+struct TermsArgs {
+    #[command(flatten)]
+    from: FigureFromScene,
+    /// The figure: .png, .svg or .pdf.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct GridArgs {
+    #[command(flatten)]
+    from: FigureFromScene,
+    /// A key and its values, KEY=V1,V2,… (TOML values; commas inside [...] belong to a
+    /// value): the first --vary makes the columns, a second the rows.
+    #[arg(long, value_name = "KEY=V1,V2,…", required = true)]
+    vary: Vec<String>,
+    /// The figure: .png, .svg or .pdf.
+    #[arg(short, long, value_name = "OUT.png", required_unless_present = "animate")]
+    output: Option<PathBuf>,
+    /// Print ΔRMS (8-bit levels) of each panel against the first of its row.
+    #[arg(long)]
+    delta: bool,
+    /// Add the brightness along this image row (0 at the top) of the first row's panels.
+    #[arg(long, value_name = "ROW")]
+    profile: Option<u32>,
+    /// Also write the sweep as an animated PNG, a frame per panel, looping.
+    #[arg(long, value_name = "OUT.png")]
+    animate: Option<PathBuf>,
+    /// Frames per second of --animate.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u16).range(1..=60))]
+    fps: u16,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum OneLang {
+    En,
+    Ru,
 }
 
 #[derive(clap::Args)]
@@ -271,6 +345,8 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Man => run_man(),
+        Command::Terms(args) => run_terms(&args),
+        Command::Grid(args) => run_grid(&args),
         Command::Compare(args) => {
             return match run_compare(&args) {
                 Ok(true) => ExitCode::SUCCESS,
@@ -294,6 +370,82 @@ fn main() -> ExitCode {
 /// `-`: standard input or output, as ImageMagick and resvg read it.
 fn is_stdio(path: &Path) -> bool {
     path.as_os_str() == "-"
+}
+
+impl FigureFromScene {
+    fn load_options(&self) -> Result<LoadOptions, Error> {
+        let overrides =
+            self.set.iter().map(|s| Override::parse(s, "--set")).collect::<Result<Vec<_>, _>>()?;
+        Ok(LoadOptions { base_dir: None, allow_outside_paths: self.allow_outside_paths, overrides })
+    }
+
+    /// The figure options for a file in `format`.
+    fn options(&self, format: Format) -> figures::Options {
+        let lang = if self.lang == OneLang::Ru { Lang::Ru } else { Lang::En };
+        let scale = if format == Format::Png { self.scale } else { self.raster_scale };
+        figures::Options { lang, scale, caption: false }
+    }
+}
+
+/// The figure format an output's extension names, with the target checked.
+fn figure_format(path: &Path) -> Result<Format, Error> {
+    output::check_targets(std::slice::from_ref(&path.to_path_buf()))?;
+    let ext = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
+    Format::from_name(&ext).ok_or_else(|| {
+        Error::Usage(format!("{}: a figure is written as .png, .svg or .pdf, not `{ext}`", path.display()))
+    })
+}
+
+fn run_terms(args: &TermsArgs) -> Result<(), Error> {
+    let format = figure_format(&args.output)?;
+    let (scene, inputs) = Scene::load_with_inputs(&args.from.scene, &args.from.load_options()?)?;
+    output::check_not_inputs(std::slice::from_ref(&args.output), &inputs)?;
+    let mut canvas = figures::custom::terms(&scene, &args.from.options(format))?;
+    if let Some(text) = &args.from.caption {
+        canvas = figures::common::with_caption_text(canvas, text, &args.from.options(format))?;
+    }
+    output::write_atomically(&[(
+        args.output.clone(),
+        figures::encode_canvas(&canvas, format, args.from.caption.as_deref())?,
+    )])
+}
+
+fn run_grid(args: &GridArgs) -> Result<(), Error> {
+    let mut vary = args.vary.iter().map(|v| figures::custom::Vary::parse(v));
+    let cols = vary.next().expect("clap requires one --vary")?;
+    let rows = vary.next().transpose()?;
+    if vary.next().is_some() {
+        return Err(Error::Usage("--vary: one gives a row, two give rows × columns; not three".into()));
+    }
+    let sweep = figures::custom::Sweep { cols, rows };
+    let format = args.output.as_deref().map(figure_format).transpose()?;
+    if let Some(a) = &args.animate {
+        if figure_format(a)? != Format::Png {
+            return Err(Error::Usage(format!(
+                "--animate {}: an animation is an animated PNG (.png)",
+                a.display()
+            )));
+        }
+    }
+    let load = args.from.load_options()?;
+    let source = figures::custom::Source { path: &args.from.scene, options: &load };
+    let mut files = Vec::new();
+    if let (Some(out), Some(format)) = (&args.output, format) {
+        let grid_options = figures::custom::GridOptions {
+            delta: args.delta,
+            profile: args.profile,
+            caption: args.from.caption.clone(),
+        };
+        let canvas = figures::custom::grid(&source, &sweep, &grid_options, &args.from.options(format))?;
+        files.push((out.clone(), figures::encode_canvas(&canvas, format, args.from.caption.as_deref())?));
+    }
+    if let Some(a) = &args.animate {
+        files.push((
+            a.clone(),
+            figures::custom::animation(&source, &sweep, args.fps, &args.from.options(Format::Png))?,
+        ));
+    }
+    output::write_atomically(&files)
 }
 
 /// True when the images match within the tolerance.

@@ -172,22 +172,29 @@ pub fn caption_text(figure: &Figure, lang: Lang) -> String {
     text
 }
 
+/// A drawing with `text` (markup) in a caption strip below.
+///
+/// # Errors
+/// [`Error::TooLarge`] when the grown canvas is too large.
+pub fn with_caption_text(content: Canvas, text: &str, options: &Options) -> Result<Canvas> {
+    let style = TextStyle::new(13.0).with_color(INK);
+    let margin = 12.0;
+    let width = content.width();
+    let strip = caption_height(text, &style, width - 2.0 * margin) + margin;
+    let mut out = canvas(width, content.height() + strip, options)?;
+    let top = content.height();
+    out.append(content);
+    let rect = Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin);
+    out.group("caption", |c| c.caption(rect, text, &style, HAlign::Left));
+    Ok(out)
+}
+
 /// The built figure with its caption in a strip below.
 ///
 /// # Errors
 /// [`Error::TooLarge`] when the grown canvas is too large.
 pub fn with_caption(content: Canvas, figure: &Figure, options: &Options) -> Result<Canvas> {
-    let style = TextStyle::new(13.0).with_color(INK);
-    let text = caption_text(figure, options.lang);
-    let margin = 12.0;
-    let width = content.width();
-    let strip = caption_height(&text, &style, width - 2.0 * margin) + margin;
-    let mut out = canvas(width, content.height() + strip, options)?;
-    let top = content.height();
-    out.append(content);
-    let rect = Rect::from_xywh(margin, top, width - 2.0 * margin, strip - margin);
-    out.group("caption", |c| c.caption(rect, &text, &style, HAlign::Left));
-    Ok(out)
+    with_caption_text(content, &caption_text(figure, options.lang), options)
 }
 
 /// A canvas with two titled panels side by side, `left` and `right` logical units in size

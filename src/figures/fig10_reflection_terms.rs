@@ -88,21 +88,35 @@ pub fn scene(ambient: f64) -> Scene {
 /// # Errors
 /// As [`crate::render::render`].
 pub fn build_sum(options: &Options, scene: &Scene, panels: &[TermPanel]) -> Result<Canvas> {
-    let side = 200.0;
+    build_sum_sized(options, scene, panels, (200.0, 200.0), 3)
+}
+
+/// [`build_sum`] with panels `width × height` units rendered at `samples` × `samples`
+/// (for a user's scene, at its own aspect and samples).
+///
+/// # Errors
+/// As [`crate::render::render`].
+pub fn build_sum_sized(
+    options: &Options,
+    scene: &Scene,
+    panels: &[TermPanel],
+    (side_w, side): (f32, f32),
+    samples: u32,
+) -> Result<Canvas> {
     let formula_h = 34.0;
     let grid = Grid { title_height: 30.0, gap_x: 44.0, margin: 14.0, ..Grid::new(1, panels.len()) };
-    let (w, h) = grid.canvas_size(side, side + formula_h);
+    let (w, h) = grid.canvas_size(side_w, side + formula_h);
     let mut c = canvas(w, h, options)?;
     let layout = grid.split(w, h);
     let mut renders = Vec::new();
     for (panel, cell) in panels.iter().zip(&layout.panels) {
         panel_title(&mut c, cell.title, panel.title, options);
-        let image = Rect::from_xywh(cell.content.left, cell.content.top, side, side);
+        let image = Rect::from_xywh(cell.content.left, cell.content.top, side_w, side);
         renders.push((panel.layer, image));
         let formula_at = crate::draw::Point::from_xy(image.center().x, image.bottom + formula_h * 0.55);
         c.text(formula_at, panel.formula.get(options.lang), &label_style(), Anchor::CENTER);
     }
-    draw_layers(&mut c, scene, &renders, 3, options)?;
+    draw_layers(&mut c, scene, &renders, samples, options)?;
     let mut ops = vec!["+"; panels.len().saturating_sub(2)];
     ops.push("=");
     // The operators sit at the middle of the images, not of the image + formula cells.

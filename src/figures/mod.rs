@@ -6,6 +6,7 @@
 //! helpers that put rendered panels onto a [`Canvas`].
 
 pub mod common;
+pub mod custom;
 mod diagram;
 mod fig01_phong_sphere;
 mod fig02_vectors;

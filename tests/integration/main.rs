@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod cli;
+mod custom;
 mod figures;
 mod hostile;
 mod properties;
