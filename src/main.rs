@@ -419,13 +419,14 @@ fn run_grid(args: &GridArgs) -> Result<(), Error> {
     }
     let sweep = figures::custom::Sweep { cols, rows };
     let format = args.output.as_deref().map(figure_format).transpose()?;
-    if let Some(a) = &args.animate {
-        if figure_format(a)? != Format::Png {
-            return Err(Error::Usage(format!(
-                "--animate {}: an animation is an animated PNG (.png)",
-                a.display()
-            )));
-        }
+    let animation_format = args.animate.as_deref().map(figure_format).transpose()?;
+    if let (Some(a), Some(f)) = (&args.animate, animation_format)
+        && f != Format::Png
+    {
+        return Err(Error::Usage(format!(
+            "--animate {}: an animation is an animated PNG (.png)",
+            a.display()
+        )));
     }
     let load = args.from.load_options()?;
     let source = figures::custom::Source { path: &args.from.scene, options: &load };
