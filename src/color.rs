@@ -1,6 +1,7 @@
 //! Linear RGB until the one encode step: clamp to [0, 1], then sRGB (or linear), 8-bit.
 
 use crate::lighting::Rgb;
+use std::sync::OnceLock;
 
 /// How linear values become 8-bit output levels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -58,6 +59,73 @@ pub fn decode_channel(level: u8, encoding: Encoding) -> f64 {
     }
 }
 
+/// The exactly-rounded sRGB table for f32 values: 2560 buckets indexed by the exponent and
+/// top 7 mantissa bits, each a level and the one threshold inside the bucket, so that
+/// [`SrgbLut::encode`] rounds exactly as [`encode_channel`] does.
+pub struct SrgbLut {
+    /// The level at each bucket's start.
+    level: Vec<u8>,
+    /// The smallest value of each bucket that encodes one level higher.
+    threshold: Vec<f32>,
+}
+
+/// Buckets start at 2^−20 (below it every value encodes to 0) and end at 1.
+const LUT_FIRST: u32 = (127 - 20) << 7;
+const LUT_END: u32 = 127 << 7;
+
+impl SrgbLut {
+    fn build() -> SrgbLut {
+        let n = (LUT_END - LUT_FIRST) as usize;
+        let (mut level, mut threshold) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for b in LUT_FIRST..LUT_END {
+            let lo = f32::from_bits(b << 16);
+            let hi = f32::from_bits((b + 1) << 16);
+            let l0 = encode_channel(f64::from(lo), Encoding::Srgb);
+            level.push(l0);
+            // The smallest f32 in [lo, hi) that encodes above l0, found by bisection on bits.
+            let (mut a, mut z) = (b << 16, (b + 1) << 16);
+            if encode_channel(f64::from(f32::from_bits(z - 1)), Encoding::Srgb) == l0 {
+                threshold.push(hi);
+                continue;
+            }
+            while z - a > 1 {
+                let mid = a + (z - a) / 2;
+                if encode_channel(f64::from(f32::from_bits(mid)), Encoding::Srgb) == l0 {
+                    a = mid
+                } else {
+                    z = mid
+                }
+            }
+            threshold.push(f32::from_bits(z));
+        }
+        SrgbLut { level, threshold }
+    }
+
+    /// The 8-bit sRGB level of a linear f32 value (clamped; NaN gives 0).
+    #[must_use]
+    pub fn encode(&self, x: f32) -> u8 {
+        if x.is_nan() {
+            return 0;
+        }
+        if x >= 1.0 {
+            return 255;
+        }
+        let b = x.to_bits() >> 16;
+        if x <= 0.0 || b < LUT_FIRST {
+            return 0;
+        }
+        let k = (b - LUT_FIRST) as usize;
+        self.level[k] + u8::from(x >= self.threshold[k])
+    }
+}
+
+/// The table, built once.
+#[must_use]
+pub fn srgb_lut() -> &'static SrgbLut {
+    static LUT: OnceLock<SrgbLut> = OnceLock::new();
+    LUT.get_or_init(SrgbLut::build)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,5 +164,29 @@ mod tests {
     fn the_two_srgb_segments_meet() {
         let x = 0.003_130_8;
         assert_close(12.92 * x, 1.055 * x.powf(1.0 / 2.4) - 0.055, 1e-6);
+    }
+
+    #[test]
+    fn lut_equals_the_formula_for_every_f32_that_matters() {
+        let lut = srgb_lut();
+        // Every 7th f32 bit pattern in [2^-22, 1.01] and the boundaries.
+        let (lo, hi) = ((127u32 - 22) << 23, 1.01f32.to_bits());
+        let mut b = lo;
+        while b < hi {
+            let x = f32::from_bits(b);
+            assert_eq!(lut.encode(x), encode_channel(f64::from(x), Encoding::Srgb), "x = {x:e}");
+            b += 7;
+        }
+        for x in [0.0, -0.0, -1.0, 1.0, 2.0, f32::INFINITY, f32::NAN, f32::MIN_POSITIVE] {
+            assert_eq!(lut.encode(x), encode_channel(f64::from(x), Encoding::Srgb), "x = {x:e}");
+        }
+    }
+
+    #[test]
+    fn each_bucket_spans_less_than_one_level() {
+        let lut = srgb_lut();
+        for k in 0..lut.level.len() - 1 {
+            assert!(lut.level[k + 1] <= lut.level[k] + 1, "bucket {k}");
+        }
     }
 }

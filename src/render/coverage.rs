@@ -5,6 +5,27 @@
 //! G is integrated in closed form with H(x) = ∫ √(r² − x²) dx = ½(x·√(r² − x²) + r²·asin(x/r)).
 //! Everything is in pixel units, where the values are of the order of r² and f64 keeps
 //! about 1e-11 of a pixel.
+//!
+//! Coverage antialiasing composites an edge pixel from each sphere's exact coverage
+//! ([`disc_rect_area`]) and its f64 shading, front to back ([`edge_pixel`]).
+#![allow(non_snake_case)] // N as in the lecture.
+
+use crate::camera::Camera;
+use crate::lighting::{Lighting, Material, shade};
+use crate::scene::Scene;
+use glam::DVec3;
+
+/// A sphere as coverage compositing sees it.
+pub(crate) struct EdgeSphere<'a> {
+    /// Centre relative to the eye, in camera axes (right, up, back).
+    pub c: DVec3,
+    /// Centre in the world.
+    pub center: DVec3,
+    /// Radius.
+    pub radius: f64,
+    /// Its material.
+    pub material: &'a Material,
+}
 
 /// Area of the disc of radius `r` centred at (cx, cy) inside [x0, x1] × [y0, y1].
 #[must_use]
@@ -32,6 +53,72 @@ fn corner_area(x: f64, y: f64, r: f64) -> f64 {
     let middle = |a: f64, b: f64| if b > a { y * (b - a) + h_int(b) - h_int(a) } else { 0.0 };
     let outer = |a: f64, b: f64| if b > a && y > 0.0 { 2.0 * (h_int(b) - h_int(a)) } else { 0.0 };
     outer(-r, xc.min(-w)) + middle(-w, xc.min(w)) + outer(w, xc)
+}
+
+/// An edge pixel composited from each sphere's exact coverage and its
+/// shading averaged over the 4 × 4 sub-samples inside its disc, in f64.
+pub(crate) fn edge_pixel(scene: &Scene, step: [f64; 2], spheres: &[EdgeSphere], i: u32, j: u32) -> DVec3 {
+    let (sx, sy) = (step[0], step[1]);
+    let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
+    // Pixel rectangle on the image plane (y up).
+    let x0 = (f64::from(i) - 0.5 * w) * sx;
+    let y1 = (0.5 * h - f64::from(j)) * sy;
+    let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+    let mut layers: Vec<(f64, f64, DVec3)> = Vec::new();
+    for s in spheres {
+        let (cx, cy, r) = (s.c.x / sx, s.c.y / sy, s.radius / sx);
+        let (px0, py0) = (x0 / sx, (y1 - sy) / sy);
+        let cov = disc_rect_area(cx, cy, r, px0, px0 + 1.0, py0, py0 + 1.0);
+        if cov <= 0.0 {
+            continue;
+        }
+        let (mut sum, mut depth, mut count) = (DVec3::ZERO, 0.0, 0);
+        for q in 0..16 {
+            let (a, b) = (f64::from(q % 4) + 0.5, f64::from(q / 4) + 0.5);
+            let (px, py) = (px0 + a / 4.0, py0 + 1.0 - b / 4.0);
+            if let Some((c, d)) = shade_exact(&scene.camera, s, (px - cx) * sx, (py - cy) * sy, &lighting) {
+                (sum, depth, count) = (sum + c, depth + d, count + 1);
+            }
+        }
+        if count == 0 {
+            // No sub-sample inside: the disc point nearest the pixel centre.
+            let (dx, dy) = (px0 + 0.5 - cx, py0 + 0.5 - cy);
+            let k = (r * (1.0 - 1e-9)) / dx.hypot(dy).max(f64::MIN_POSITIVE);
+            let Some((c, d)) = shade_exact(&scene.camera, s, dx * k * sx, dy * k * sy, &lighting) else {
+                continue;
+            };
+            (sum, depth, count) = (c, d, 1);
+        }
+        // Layers are ordered by their depth here, not by the spheres' nearest points.
+        let n = f64::from(count);
+        layers.push((depth / n, cov, sum / n));
+    }
+    layers.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut colour, mut left) = (DVec3::ZERO, 1.0);
+    for (_, cov, c) in layers {
+        colour += left * cov * c;
+        left *= 1.0 - cov;
+    }
+    colour + left * scene.background
+}
+
+/// The f64 model and the hit's depth (along the view, from the image plane) at offset
+/// (dx, dy) from a sphere's centre on the image plane, if the sample hits it in front of
+/// the image plane (the far side when the eye is inside).
+fn shade_exact(cam: &Camera, s: &EdgeSphere, dx: f64, dy: f64, lighting: &Lighting) -> Option<(DVec3, f64)> {
+    let z2 = s.radius * s.radius - dx * dx - dy * dy;
+    if z2 < 0.0 {
+        return None;
+    }
+    let centre = -s.c.z;
+    let z = if centre - z2.sqrt() > 0.0 { z2.sqrt() } else { -z2.sqrt() };
+    if centre - z <= 0.0 {
+        return None;
+    }
+    let offset = dx * cam.right + dy * cam.up - z * cam.forward;
+    let N = offset / s.radius;
+    let colour = shade(s.center + offset, N.normalize(), -cam.forward, s.material, lighting).total();
+    Some((colour, centre - z))
 }
 
 #[cfg(test)]

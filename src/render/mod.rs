@@ -49,8 +49,8 @@ pub struct LinearImage {
     pub pixels: Vec<Rgb>,
 }
 
-/// Renders the scene's total colour: through the fast f32 path ([`fast`]) when every object
-/// is an analytic sphere, else through the f64 path of this module.
+/// Renders the scene's total colour: through the fast path ([`fast`]) when [`fast::supports`]
+/// the scene, else through the f64 path of this module.
 ///
 /// # Errors
 /// [`crate::Error::TooLarge`] when the image settings are over the pixel budget, and
@@ -93,7 +93,8 @@ fn check(scene: &Scene) -> Result<()> {
     let s = scene.image;
     check_budget("render", u64::from(s.width), u64::from(s.height), u64::from(s.samples))?;
     let orthographic = matches!(scene.camera.projection, crate::camera::Projection::Orthographic { .. });
-    if s.antialias == Antialias::Coverage && !(fast::supports(scene) && orthographic && s.samples == 1) {
+    let spheres = fast::supports(scene) && fast::spheres_only(scene);
+    if s.antialias == Antialias::Coverage && !(spheres && orthographic && s.samples == 1) {
         return Err(crate::Error::Invalid {
             file: "scene".into(),
             key: "image.antialias".into(),
@@ -176,7 +177,7 @@ pub fn encode(img: &LinearImage, encoding: Encoding) -> Pixmap {
 }
 
 /// Terms computed once per face or per vertex, before the pixel loop.
-enum Precomputed {
+pub(crate) enum Precomputed {
     None,
     PerFace(Vec<Terms>),
     PerVertex(Vec<Terms>),
@@ -192,25 +193,8 @@ struct Prepared<'a> {
 impl<'a> Prepared<'a> {
     fn new(scene: &'a Scene) -> Prepared<'a> {
         let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
-        let mut p = Prepared { scene, lighting, precomputed: Vec::new() };
-        p.precomputed = scene.objects.iter().map(|o| p.precompute(o)).collect();
-        p
-    }
-
-    fn precompute(&self, object: &Object) -> Precomputed {
-        let Surface::Polygonal(poly) = &object.surface else {
-            return Precomputed::None;
-        };
-        let shade_at = |p, n| shade(p, n, self.scene.camera.view_vector(p), &object.material, &self.lighting);
-        match object.shading {
-            Shading::Flat => {
-                Precomputed::PerFace(poly.faces.iter().map(|f| shade_at(f.centroid, f.normal)).collect())
-            }
-            Shading::Gouraud => Precomputed::PerVertex(
-                (0..poly.vertices.len()).map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i))).collect(),
-            ),
-            Shading::Phong => Precomputed::None,
-        }
+        let precomputed = scene.objects.iter().map(|o| precompute(scene, o)).collect();
+        Prepared { scene, lighting, precomputed }
     }
 
     /// One row of every layer, layer after layer.
@@ -272,8 +256,27 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// A polygonal sphere's terms per face (flat shading) or per vertex (Gouraud shading).
+pub(crate) fn precompute(scene: &Scene, object: &Object) -> Precomputed {
+    let Surface::Polygonal(poly) = &object.surface else {
+        return Precomputed::None;
+    };
+    let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+    let shade_at = |p, n| shade(p, n, scene.camera.view_vector(p), &object.material, &lighting);
+    match object.shading {
+        Shading::Flat => {
+            Precomputed::PerFace(poly.faces.iter().map(|f| shade_at(f.centroid, f.normal)).collect())
+        }
+        Shading::Gouraud => Precomputed::PerVertex(
+            (0..poly.vertices.len()).map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i))).collect(),
+        ),
+        Shading::Phong => Precomputed::None,
+    }
+}
+
 /// Phong shading's normal: the vertex normals interpolated and renormalised.
-fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
+#[must_use]
+pub(crate) fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
     let n: glam::DVec3 = (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum();
     n.try_normalize().unwrap_or(poly.faces[p.face].normal)
 }

@@ -1,6 +1,7 @@
 //! All integration tests in one binary, a module per feature.
 
 mod cli;
+mod fast_paths;
 mod figures;
 mod properties;
 mod regressions;

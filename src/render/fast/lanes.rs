@@ -1,0 +1,52 @@
+//! Eight 3-vectors in f32 lanes, one per pixel of a block.
+
+use wide::f32x8;
+
+/// 0, 1, …, 7: the lane index.
+pub(super) const LANES: f32x8 = f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+
+/// Eight 3-vectors, one per lane.
+#[derive(Clone, Copy)]
+pub(super) struct V3 {
+    pub x: f32x8,
+    pub y: f32x8,
+    pub z: f32x8,
+}
+
+impl V3 {
+    /// The same vector in every lane.
+    #[must_use]
+    pub fn splat(v: [f32; 3]) -> V3 {
+        V3 { x: f32x8::splat(v[0]), y: f32x8::splat(v[1]), z: f32x8::splat(v[2]) }
+    }
+
+    /// One vector per lane, from their components.
+    #[must_use]
+    pub fn from_lanes(v: &[[f32; 8]; 3]) -> V3 {
+        V3 { x: f32x8::new(v[0]), y: f32x8::new(v[1]), z: f32x8::new(v[2]) }
+    }
+
+    /// Lane-wise dot product.
+    #[must_use]
+    pub fn dot(&self, o: &V3) -> f32x8 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// Lane-wise sum.
+    #[must_use]
+    pub fn add(&self, o: &V3) -> V3 {
+        V3 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+
+    /// Lane-wise difference.
+    #[must_use]
+    pub fn sub(&self, o: &V3) -> V3 {
+        V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+
+    /// Each lane's vector times that lane's k.
+    #[must_use]
+    pub fn scale(&self, k: f32x8) -> V3 {
+        V3 { x: self.x * k, y: self.y * k, z: self.z * k }
+    }
+}

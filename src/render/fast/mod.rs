@@ -1,0 +1,447 @@
+//! The fast path: the same model in f32, eight pixels at a time (`wide::f32x8`),
+//! specialised to the scene's lights and terms, rows in parallel, no allocation inside a
+//! row (but for coverage-mode edge lists).
+//!
+//! Analytic spheres are intersected in f32 lanes in their own frames ([`sphere`]).
+//! Polygonal spheres and heightfields are intersected in f64, one lane at a time, by the
+//! f64 path's own code, so the geometry is the same bit for bit; their lighting is
+//! evaluated in f32 lanes too ([`traced`]). Lights are moved into each object's frame once
+//! per image, in f64. Work the scene does not use is skipped per 8-pixel block: no
+//! specular factor where k_s = 0, no attenuation where a1 = a2 = 0, no cone test without
+//! spots, and an orthographic row of spheres only visits the pixel span they can cover.
+//!
+//! The measured error of each choice here (f32, the pow and sRGB methods) against the f64
+//! reference is printed by `phongfig bench`.
+#![allow(non_snake_case)] // N, L, V, H as in the lecture.
+
+mod lanes;
+mod pow;
+mod shader;
+mod sphere;
+mod traced;
+
+pub use pow::PowMethod;
+
+use super::coverage::{EdgeSphere, edge_pixel};
+use crate::camera::{Camera, Projection};
+use crate::color::{Encoding, encode_channel, srgb_lut};
+use crate::lighting::{Emitter, Material};
+use crate::scene::{Antialias, Scene};
+use crate::surface::Surface;
+use glam::DVec3;
+use lanes::LANES;
+use rayon::prelude::*;
+use shader::Shader;
+use sphere::{Hit8, SphereF, orthographic_hit, perspective_hit};
+use traced::{LaneColour, LanePoint, TracedF};
+use wide::f32x8;
+
+/// How linear values become 8-bit sRGB levels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EncodeMethod {
+    /// The sRGB formula in f64 for each channel.
+    Exact,
+    /// A 2560-entry table indexed by the f32's exponent and top 7 mantissa bits, each entry
+    /// a level and the one threshold inside the bucket: exactly the formula's rounding.
+    Lut,
+}
+
+/// The fast path's choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FastOptions {
+    /// Pow method.
+    pub pow: PowMethod,
+    /// sRGB method.
+    pub encode: EncodeMethod,
+}
+
+impl Default for FastOptions {
+    /// Fast pow and the lookup table: both within the error bounds `phongfig bench` shows.
+    fn default() -> Self {
+        FastOptions { pow: PowMethod::Fast, encode: EncodeMethod::Lut }
+    }
+}
+
+/// Values between these keep f32 exact enough (what the scene validator's limits
+/// guarantee); scenes built in code outside them take the f64 path.
+const RANGE: (f64, f64) = (1e-12, 1e12);
+
+/// Whether the fast path can render `scene`: every object passes its kind's rule
+/// ([`object_supported`]), and the lights, background and ambient are within [`RANGE`].
+#[must_use]
+pub fn supports(scene: &Scene) -> bool {
+    let lights_ok = scene.lights.iter().all(|l| light_supported(scene, l));
+    let objects_ok = scene.objects.iter().all(|o| object_supported(scene, &o.surface, &o.material));
+    objects_ok && lights_ok && small(scene.background) && small(scene.ambient)
+}
+
+/// Whether every object is an analytic sphere (what coverage antialiasing needs).
+#[must_use]
+pub fn spheres_only(scene: &Scene) -> bool {
+    scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)))
+}
+
+/// Finite and at most [`RANGE`]'s top in every component.
+fn small(v: DVec3) -> bool {
+    v.is_finite() && v.abs().max_element() <= RANGE.1
+}
+
+fn light_supported(scene: &Scene, l: &crate::lighting::Light) -> bool {
+    let (lo, hi) = RANGE;
+    small(l.intensity)
+        && match l.emitter {
+            Emitter::Directional { .. } => true,
+            Emitter::Point { position, attenuation } | Emitter::Spot { position, attenuation, .. } => {
+                small(position - scene.camera.eye)
+                    && attenuation.a0 >= lo
+                    && attenuation.a1.abs() <= hi
+                    && attenuation.a2.abs() <= hi
+            }
+        }
+}
+
+/// The one rule per kind: a sphere's radius (a polygonal sphere's circumscribed one) or a
+/// heightfield's extent within [`RANGE`], its frame's centre within it of the eye, the
+/// material's coefficients within it.
+fn object_supported(scene: &Scene, surface: &Surface, m: &Material) -> bool {
+    let (lo, hi) = RANGE;
+    let material_ok = [m.k_e, m.k_a, m.k_d, m.k_s].into_iter().all(small) && m.alpha <= hi;
+    let (size, centre) = match surface {
+        Surface::Sphere(s) => (s.radius, s.center),
+        Surface::Polygonal(p) => (p.sphere.radius, p.sphere.center),
+        Surface::Heightfield(h) => (traced::frame_size(h), traced::frame_centre(surface)),
+    };
+    material_ok && (lo..=hi).contains(&size) && small(centre - scene.camera.eye)
+}
+
+/// Renders a scene into RGBA8 bytes (opaque, row-major).
+/// Precondition: [`supports`] is true and the pixel budget was checked.
+#[must_use]
+pub fn render_rgba(scene: &Scene, options: FastOptions) -> Vec<u8> {
+    let plan = Plan::new(scene, options);
+    let w = scene.image.width as usize;
+    let mut data = vec![0u8; w * scene.image.height as usize * 4];
+    data.par_chunks_mut(w * 4).enumerate().for_each(|(j, out)| plan.row(j as u32, out));
+    data
+}
+
+/// Everything per image: the frame, the objects, options.
+struct Plan<'a> {
+    scene: &'a Scene,
+    camera: Camera,
+    spheres: Vec<SphereF<'a>>,
+    traced: Vec<TracedF<'a>>,
+    options: FastOptions,
+    background: [f32; 3],
+    background_bytes: [u8; 4],
+    /// Image-plane size of a pixel (orthographic: world units; perspective: tan units).
+    step: [f64; 2],
+}
+
+/// One pass of samples over a row: the sample's offset in its pixel and image-plane v.
+#[derive(Clone, Copy)]
+struct Pass {
+    /// (k + ½)/n: the sample's x offset inside its pixel.
+    offset: f64,
+    v: f64,
+    weight: f32,
+}
+
+/// What a block of 8 samples saw: colours, and depths (∞ where a lane hit nothing).
+struct BlockColour {
+    colour: [f32x8; 3],
+    depth: f32x8,
+}
+
+impl<'a> Plan<'a> {
+    fn new(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
+        let camera = scene.camera;
+        let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
+        let plane_h = match camera.projection {
+            Projection::Orthographic { view_height } => view_height,
+            Projection::Perspective { fov_y } => 2.0 * (0.5 * fov_y).tan(),
+        };
+        let step = [plane_h * (w / h) / w, plane_h / h];
+        let half_diag = 0.5 * step[0].hypot(step[1]) * 1.0001;
+        let spheres = scene
+            .objects
+            .iter()
+            .filter_map(|o| match o.surface {
+                Surface::Sphere(s) => {
+                    Some(sphere_f(scene, s.center, s.radius, &o.material, half_diag, options))
+                }
+                _ => None,
+            })
+            .collect();
+        let traced = scene
+            .objects
+            .iter()
+            .filter(|o| !matches!(o.surface, Surface::Sphere(_)))
+            .map(|o| TracedF::new(scene, o, options.pow))
+            .collect();
+        let bg = scene.background;
+        let background = [bg.x as f32, bg.y as f32, bg.z as f32];
+        let mut background_bytes = [255u8; 4];
+        for c in 0..3 {
+            background_bytes[c] = encode_channel(bg[c], scene.image.encoding);
+        }
+        Plan { scene, camera, spheres, traced, options, background, background_bytes, step }
+    }
+
+    /// One row: sample, shade, accumulate in linear f32, then encode.
+    fn row(&self, j: u32, out: &mut [u8]) {
+        let s = self.scene.image;
+        let w = s.width as usize;
+        let n = s.samples;
+        let mut acc = vec![0f32; 3 * w];
+        // The share of each pixel's samples that hit an object; the rest is background.
+        let mut covered = vec![0f32; w];
+        let mut edges: Vec<u32> = Vec::new();
+        let coverage = s.antialias == Antialias::Coverage;
+        let weight = 1.0 / (n * n) as f32;
+        for l in 0..n {
+            let v = 0.5 - (f64::from(j) + (f64::from(l) + 0.5) / f64::from(n)) / f64::from(s.height);
+            for k in 0..n {
+                let pass = Pass { offset: (f64::from(k) + 0.5) / f64::from(n), v, weight };
+                self.sample_row(pass, &mut acc, &mut covered, coverage.then_some(&mut edges));
+            }
+        }
+        if coverage {
+            self.composite_edges(j, &mut edges, &mut acc, &mut covered);
+        }
+        self.encode_row(&acc, &covered, out);
+    }
+
+    /// Coverage mode: replaces the listed edge pixels by their exact compositing.
+    fn composite_edges(&self, j: u32, edges: &mut Vec<u32>, acc: &mut [f32], covered: &mut [f32]) {
+        edges.sort_unstable();
+        edges.dedup();
+        let discs: Vec<EdgeSphere> = self
+            .spheres
+            .iter()
+            .map(|s| EdgeSphere { c: s.c, center: s.center, radius: s.radius, material: s.material })
+            .collect();
+        for &i in edges.iter() {
+            let c = edge_pixel(self.scene, self.step, &discs, i, j);
+            acc[3 * i as usize..3 * i as usize + 3].copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32]);
+            covered[i as usize] = 1.0;
+        }
+    }
+
+    /// Adds one sample per pixel of the row.
+    fn sample_row(&self, pass: Pass, acc: &mut [f32], covered: &mut [f32], mut edges: Option<&mut Vec<u32>>) {
+        let u0 = pass.offset / f64::from(self.scene.image.width) - 0.5;
+        let x0 = u0 * f64::from(self.scene.image.width) * self.step[0];
+        let y = pass.v * f64::from(self.scene.image.height) * self.step[1];
+        let (lo, hi) = self.span(x0, y);
+        let mut i = lo;
+        while i < hi {
+            let lanes = (hi - i).min(8);
+            let x_first = x0 + i as f64 * self.step[0];
+            let mut block = self.block(x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
+            if !self.traced.is_empty() {
+                block = self.traced_block(block, pass, i, lanes);
+            }
+            if let Some(BlockColour { colour, depth }) = block {
+                let hit = depth.simd_lt(f32x8::splat(f32::INFINITY));
+                let weight = f32x8::splat(pass.weight);
+                let [r, g, b] = colour.map(|c| (c * weight).to_array());
+                let cover = hit.select(weight, f32x8::ZERO).to_array();
+                for k in 0..lanes {
+                    let p = 3 * (i + k);
+                    acc[p] += r[k];
+                    acc[p + 1] += g[k];
+                    acc[p + 2] += b[k];
+                    covered[i + k] += cover[k];
+                }
+            }
+            i += 8;
+        }
+    }
+
+    /// The pixel span [lo, hi) of a row that any object can cover (all of it in perspective
+    /// or with objects other than analytic spheres).
+    fn span(&self, x0: f64, y: f64) -> (usize, usize) {
+        let w = self.scene.image.width as usize;
+        if !matches!(self.camera.projection, Projection::Orthographic { .. }) || !self.traced.is_empty() {
+            return (0, w);
+        }
+        let margin = 2.0 * self.step[0];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in &self.spheres {
+            let r = f64::from(s.r) + margin;
+            if (y - s.c.y).abs() <= r {
+                lo = lo.min(s.c.x - r);
+                hi = hi.max(s.c.x + r);
+            }
+        }
+        if lo > hi {
+            return (0, 0);
+        }
+        let to_px = |x: f64| ((x - x0) / self.step[0]).clamp(0.0, w as f64);
+        (to_px(lo).floor() as usize, (to_px(hi).ceil() as usize).min(w))
+    }
+
+    /// The colour of 8 samples at image-plane x (lanes) and y on the analytic spheres and
+    /// the mask of lanes that hit (missed lanes are 0), or `None` if all miss.
+    /// In coverage mode, lanes near a silhouette are listed in `edges` instead.
+    fn block(
+        &self,
+        x_first: f64,
+        y: f64,
+        mut edges: Option<(&mut Vec<u32>, u32, usize)>,
+    ) -> Option<BlockColour> {
+        let mut best = f32x8::splat(f32::INFINITY);
+        let mut colour = [f32x8::ZERO; 3];
+        let mut any = false;
+        for s in &self.spheres {
+            let Some(hit) = self.sphere_hit(s, x_first, y) else { continue };
+            if let Some((list, first, lanes)) = edges.as_mut() {
+                list_edge_lanes(s, &hit, list, *first, *lanes);
+            }
+            let mask = hit.mask & hit.depth.simd_lt(best);
+            if mask.none() {
+                continue;
+            }
+            any = true;
+            let c = s.shader.shade(&hit.N, &hit.P, &hit.V);
+            for ch in 0..3 {
+                colour[ch] = mask.select(c[ch], colour[ch]);
+            }
+            best = mask.select(hit.depth, best);
+        }
+        any.then_some(BlockColour { colour, depth: best })
+    }
+
+    /// 8 ray–sphere hits of a block.
+    fn sphere_hit(&self, s: &SphereF, x_first: f64, y: f64) -> Option<Hit8> {
+        match self.camera.projection {
+            Projection::Orthographic { .. } => orthographic_hit(s, x_first, y, self.step[0]),
+            Projection::Perspective { .. } => {
+                let x = f32x8::splat(x_first as f32) + LANES * f32x8::splat(self.step[0] as f32);
+                perspective_hit(s, x, y as f32)
+            }
+        }
+    }
+
+    /// Adds the polygonal spheres and heightfields to a block: each lane's ray intersected
+    /// in f64 as on the f64 path, nearer hits coloured, per-pixel lighting in lanes.
+    fn traced_block(
+        &self,
+        block: Option<BlockColour>,
+        pass: Pass,
+        first: usize,
+        lanes: usize,
+    ) -> Option<BlockColour> {
+        let none = BlockColour { colour: [f32x8::ZERO; 3], depth: f32x8::splat(f32::INFINITY) };
+        let mut b = block.unwrap_or(none);
+        let mut depth = b.depth.to_array();
+        let mut owner = [usize::MAX; 8];
+        let mut points = [LanePoint::default(); 8];
+        let mut rgb = b.colour.map(|c| c.to_array());
+        for k in 0..lanes {
+            let Some((o, hit)) = self.nearest_traced(&self.ray(pass, first + k)) else { continue };
+            if hit.t as f32 >= depth[k] {
+                continue;
+            }
+            depth[k] = hit.t as f32;
+            match self.traced[o].colour(&hit, &self.camera) {
+                LaneColour::Done(c) => (rgb[0][k], rgb[1][k], rgb[2][k]) = (c[0], c[1], c[2]),
+                LaneColour::Shade(p) => (owner[k], points[k]) = (o, p),
+            }
+        }
+        self.shade_owned(&owner, &points, &mut rgb);
+        b.colour = rgb.map(f32x8::new);
+        b.depth = f32x8::new(depth);
+        depth.iter().any(|d| d.is_finite()).then_some(b)
+    }
+
+    /// Shades the lanes each traced object owns, one call per object.
+    fn shade_owned(&self, owner: &[usize; 8], points: &[LanePoint; 8], rgb: &mut [[f32; 8]; 3]) {
+        for (o, traced) in self.traced.iter().enumerate() {
+            if !owner.contains(&o) {
+                continue;
+            }
+            let c = traced.shade(points).map(|c| c.to_array());
+            for k in (0..8).filter(|&k| owner[k] == o) {
+                (rgb[0][k], rgb[1][k], rgb[2][k]) = (c[0][k], c[1][k], c[2][k]);
+            }
+        }
+    }
+
+    /// The f64 path's ray for pixel `i` of this pass.
+    fn ray(&self, pass: Pass, i: usize) -> crate::surface::Ray {
+        let s = self.scene.image;
+        let u = (i as f64 + pass.offset) / f64::from(s.width) - 0.5;
+        self.camera.ray(u, pass.v, f64::from(s.width) / f64::from(s.height))
+    }
+
+    /// The nearest hit on a traced object (the first of equals, as on the f64 path).
+    fn nearest_traced(&self, ray: &crate::surface::Ray) -> Option<(usize, crate::surface::Hit)> {
+        let mut best: Option<(usize, crate::surface::Hit)> = None;
+        for (o, t) in self.traced.iter().enumerate() {
+            if let Some(hit) = t.intersect(ray) {
+                if best.as_ref().is_none_or(|(_, b)| hit.t < b.t) {
+                    best = Some((o, hit));
+                }
+            }
+        }
+        best
+    }
+
+    /// Adds the background's share, clamps and encodes a row; pixels no sample hit are the
+    /// background's bytes exactly.
+    fn encode_row(&self, acc: &[f32], covered: &[f32], out: &mut [u8]) {
+        let encoding = self.scene.image.encoding;
+        let lut = (self.options.encode == EncodeMethod::Lut && encoding == Encoding::Srgb).then(srgb_lut);
+        for (i, px) in out.chunks_exact_mut(4).enumerate() {
+            if covered[i] == 0.0 {
+                px.copy_from_slice(&self.background_bytes);
+                continue;
+            }
+            let rest = (1.0 - covered[i]).max(0.0);
+            for ch in 0..3 {
+                let x = acc[3 * i + ch] + rest * self.background[ch];
+                px[ch] = match lut {
+                    Some(t) => t.encode(x),
+                    None => encode_channel(f64::from(x), encoding),
+                };
+            }
+            px[3] = 255;
+        }
+    }
+}
+
+/// Coverage mode: lists the lanes of a block within half a pixel diagonal of a sphere's
+/// outline, (r − h)² ≤ d² ≤ (r + h)², that are pixels of the row (the last block may be short).
+fn list_edge_lanes(s: &SphereF, hit: &Hit8, list: &mut Vec<u32>, first: u32, lanes: usize) {
+    let band = hit.d2.simd_ge(f32x8::splat(s.band[0])) & hit.d2.simd_le(f32x8::splat(s.band[1]));
+    let mut bits = band.to_bitmask() & ((1u32 << lanes) - 1);
+    while bits != 0 {
+        list.push(first + bits.trailing_zeros());
+        bits &= bits - 1;
+    }
+}
+
+/// A sphere in its frame: centred on it, with the camera's axes (right, up, back).
+fn sphere_f<'a>(
+    scene: &Scene,
+    center: DVec3,
+    radius: f64,
+    m: &'a Material,
+    half_diag: f64,
+    options: FastOptions,
+) -> SphereF<'a> {
+    let camera = scene.camera;
+    let axes = |v: DVec3| DVec3::new(v.dot(camera.right), v.dot(camera.up), -v.dot(camera.forward));
+    let (lo, hi) = ((radius - half_diag).max(0.0), radius + half_diag);
+    SphereF {
+        c: axes(center - camera.eye),
+        r: radius as f32,
+        shader: Shader::new(scene, &axes, center, m, options.pow),
+        band: [(lo * lo) as f32, (hi * hi) as f32],
+        center,
+        radius,
+        material: m,
+    }
+}

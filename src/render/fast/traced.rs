@@ -1,0 +1,137 @@
+//! Polygonal spheres and heightfields on the fast path. Each ray is intersected in f64 by
+//! the same code as on the f64 path (so the same hit, face and normal), and only the
+//! lighting is evaluated in f32 lanes; flat and Gouraud shading take the f64 path's
+//! per-face and per-vertex terms, computed once.
+#![allow(non_snake_case)] // N, P, V as in the lecture.
+
+use super::lanes::V3;
+use super::pow::PowMethod;
+use super::shader::{Shader, f3};
+use crate::camera::Camera;
+use crate::lighting::Rgb;
+use crate::render::{Precomputed, interpolated_normal, precompute};
+use crate::scene::{Object, Scene};
+use crate::surface::{Heightfield, Hit, PolySphere, Ray, Surface};
+use glam::DVec3;
+use wide::f32x8;
+
+/// A polygonal sphere or a heightfield, ready for the fast path.
+pub(super) struct TracedF<'a> {
+    surface: &'a Surface,
+    colouring: Colouring<'a>,
+}
+
+/// How a hit gets its colour.
+enum Colouring<'a> {
+    /// Flat shading: one colour per face.
+    PerFace(Vec<[f32; 3]>),
+    /// Gouraud shading: colours at the vertices, interpolated in f64.
+    PerVertex(Vec<Rgb>),
+    /// The model at every hit, in f32 lanes, in a frame at `origin` with the world's axes;
+    /// on a polygonal sphere with the interpolated vertex normals (Phong shading).
+    PerPixel { shader: Shader, origin: DVec3, poly: Option<&'a PolySphere> },
+}
+
+/// What the shading stage needs of one lane's hit, in the object's frame.
+#[derive(Clone, Copy, Default)]
+pub(super) struct LanePoint {
+    pub N: [f32; 3],
+    pub P: [f32; 3],
+    pub V: [f32; 3],
+}
+
+/// One lane's colour: known already, or to be shaded with the others of its object.
+pub(super) enum LaneColour {
+    Done([f32; 3]),
+    Shade(LanePoint),
+}
+
+impl<'a> TracedF<'a> {
+    /// `object` (not an analytic sphere) prepared for `scene`.
+    pub fn new(scene: &'a Scene, object: &'a Object, pow: PowMethod) -> TracedF<'a> {
+        let total = |terms: &[crate::lighting::Terms]| terms.iter().map(|t| t.total()).collect::<Vec<Rgb>>();
+        let colouring = match precompute(scene, object) {
+            Precomputed::PerFace(faces) => Colouring::PerFace(total(&faces).into_iter().map(f3).collect()),
+            Precomputed::PerVertex(vertices) => Colouring::PerVertex(total(&vertices)),
+            Precomputed::None => {
+                let origin = frame_origin(&object.surface);
+                let shader = Shader::new(scene, &|v| v, origin, &object.material, pow);
+                let poly = match &object.surface {
+                    Surface::Polygonal(p) => Some(p),
+                    _ => None,
+                };
+                Colouring::PerPixel { shader, origin, poly }
+            }
+        };
+        TracedF { surface: &object.surface, colouring }
+    }
+
+    /// The first hit with t > 0, as on the f64 path.
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.surface.intersect(ray)
+    }
+
+    /// The colour of a hit, or what shading it needs.
+    #[must_use]
+    pub fn colour(&self, hit: &Hit, camera: &Camera) -> LaneColour {
+        let patch = hit.patch.as_ref();
+        match (&self.colouring, patch) {
+            (Colouring::PerFace(faces), Some(p)) => LaneColour::Done(faces[p.face]),
+            (Colouring::PerVertex(vertices), Some(p)) => {
+                let c: Rgb = (0..3).map(|k| vertices[p.vertices[k]] * p.bary[k]).sum();
+                LaneColour::Done(f3(c))
+            }
+            (Colouring::PerPixel { origin, poly, .. }, _) => {
+                let N = match (poly, patch) {
+                    (Some(poly), Some(p)) => interpolated_normal(poly, p),
+                    _ => hit.normal,
+                };
+                let V = camera.view_vector(hit.point);
+                LaneColour::Shade(LanePoint { N: f3(N), P: f3(hit.point - *origin), V: f3(V) })
+            }
+            _ => LaneColour::Done([0.0; 3]),
+        }
+    }
+
+    /// The model at up to 8 points (lanes not hit are ignored by the caller).
+    #[must_use]
+    pub fn shade(&self, points: &[LanePoint; 8]) -> [f32x8; 3] {
+        let Colouring::PerPixel { shader, .. } = &self.colouring else { return [f32x8::ZERO; 3] };
+        let lanes = |f: fn(&LanePoint) -> [f32; 3]| {
+            let mut v = [[0f32; 8]; 3];
+            for (k, p) in points.iter().enumerate() {
+                let c = f(p);
+                (v[0][k], v[1][k], v[2][k]) = (c[0], c[1], c[2]);
+            }
+            V3::from_lanes(&v)
+        };
+        shader.shade(&lanes(|p| p.N), &lanes(|p| p.P), &lanes(|p| p.V))
+    }
+}
+
+/// Where an object's shading frame is: the polygonal sphere's centre, or the middle of the
+/// heightfield's bounding box.
+fn frame_origin(surface: &Surface) -> DVec3 {
+    match surface {
+        Surface::Sphere(s) => s.center,
+        Surface::Polygonal(p) => p.sphere.center,
+        Surface::Heightfield(h) => {
+            let (lo, hi) = h.z_range();
+            (0.5 * (h.min + h.max)).extend(0.5 * (lo + hi))
+        }
+    }
+}
+
+/// The size of an object's frame: positions in it are at most about this large.
+#[must_use]
+pub(super) fn frame_size(h: &Heightfield) -> f64 {
+    let (lo, hi) = h.z_range();
+    (h.max - h.min).max_element().max(hi - lo)
+}
+
+/// Where the eye sees an object's frame from, for the range rule.
+#[must_use]
+pub(super) fn frame_centre(surface: &Surface) -> DVec3 {
+    frame_origin(surface)
+}
