@@ -49,7 +49,51 @@ pub struct PolySphere {
     reach: f64,
     /// How many bands a face's central projection can stick out of its own band.
     bulge_bands: usize,
+    /// For each face, the face across each of its edges (edge k runs from vertex k to k + 1).
+    across: Vec<[usize; 4]>,
+    /// For each face, its edges and triangles as linear forms.
+    forms: Vec<FaceForms>,
 }
+
+/// A face's edges as linear forms, side_k(p) = m_k·p − c_k = ((b − a) × (p − a))·N for the
+/// edge a → b from vertex k to k + 1 (≥ 0 inside), a quad's first diagonal (vertex 0 to 2)
+/// likewise, and 1/area of each triangle ((b − a) × (c − a))·N, so that containment is a
+/// dot product per edge and barycentric coordinates are sides over areas.
+#[derive(Clone, Debug, PartialEq)]
+struct FaceForms {
+    m: [DVec3; 4],
+    c: [f64; 4],
+    diagonal: (DVec3, f64),
+    inv_area: [f64; 2],
+}
+
+impl FaceForms {
+    fn new(face: &Face, vertices: &[DVec3]) -> FaceForms {
+        let v: Vec<DVec3> = face.vertices.iter().map(|&i| vertices[i]).collect();
+        let n = face.normal;
+        let form = |a: DVec3, b: DVec3| {
+            let m = n.cross(b - a);
+            (m, m.dot(a))
+        };
+        let mut forms =
+            FaceForms { m: [DVec3::ZERO; 4], c: [0.0; 4], diagonal: form(v[0], v[2]), inv_area: [0.0; 2] };
+        for k in 0..v.len() {
+            (forms.m[k], forms.c[k]) = form(v[k], v[(k + 1) % v.len()]);
+        }
+        let area = |a: DVec3, b: DVec3, c: DVec3| 1.0 / (b - a).cross(c - a).dot(n);
+        forms.inv_area = [area(v[0], v[1], v[2]), area(v[0], v[2], v[v.len() - 1])];
+        forms
+    }
+
+    /// side_k(p).
+    #[must_use]
+    fn side(&self, k: usize, p: DVec3) -> f64 {
+        self.m[k].dot(p) - self.c[k]
+    }
+}
+
+/// Steps a walk from face to face may take before the search takes over.
+const WALK_STEPS: usize = 6;
 
 /// Up to this many faces every face is tested.
 const BRUTE_FACES: usize = 64;
@@ -70,6 +114,8 @@ impl PolySphere {
             normals,
             reach: PI,
             bulge_bands: rings,
+            across: Vec::new(),
+            forms: Vec::new(),
         };
         poly.faces = (0..rings)
             .flat_map(|band| (0..segments).map(move |seg| (band, seg)))
@@ -79,6 +125,8 @@ impl PolySphere {
             poly.faces.iter().map(|f| f.offset - f.normal.dot(sphere.center)).fold(f64::INFINITY, f64::min);
         poly.reach = 2.0 * (d_min / sphere.radius).clamp(-1.0, 1.0).acos() + 1e-9;
         poly.bulge_bands = chord_bulge_bands(segments, rings);
+        poly.across = across_edges(&poly.faces);
+        poly.forms = poly.faces.iter().map(|f| FaceForms::new(f, &poly.vertices)).collect();
         poly
     }
 
@@ -120,29 +168,102 @@ impl PolySphere {
         self.normals[i]
     }
 
-    /// The first hit with t > 0 on the polyhedron, with its face and barycentric coordinates.
+    /// The first hit with t > 0 on the polyhedron, with its face and barycentric coordinates:
+    /// where the ray enters it, or, from an eye inside it, where the ray leaves it (the far
+    /// wall, as an analytic sphere shows it).
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let crossing = self.sphere.crossing(ray)?;
         if crossing.t[1] <= 0.0 {
             return None;
         }
-        let entry = crossing.offset[0];
-        // Most rays enter through a face next to where they enter the sphere: try those
-        // first. If the best of them does not contain its point, the entry face was not
-        // among them (a point on a face's polygon is on the polyhedron, so it would be the
-        // first hit): then try every face within reach.
-        let (t, f) = match self.best_plane(ray, |visit| self.for_each_neighbour(entry, visit)) {
-            Some((t, f)) if t > 0.0 && self.face_contains(f, ray.at(t)) => (t, f),
-            _ => self.best_plane(ray, |visit| self.for_each_candidate(entry, visit))?,
+        let (t, f) = match self.entry(ray, crossing.offset[0])? {
+            (t, f) if t > 0.0 => (t, f),
+            _ => self.exit(ray, crossing.offset[1]).filter(|&(t, _)| t > 0.0)?,
         };
         let point = ray.at(t);
-        if t <= 0.0 || !self.face_contains(f, point) {
-            return None;
-        }
         let face = &self.faces[f];
         let patch = self.patch(f, point);
         Some(Hit { t, point, normal: face.normal, patch: Some(patch) })
+    }
+
+    /// Where the ray enters the polyhedron (t may be ≤ 0) and through which face. A point
+    /// on a front-facing face's polygon is the entry (the polyhedron is convex), so the face
+    /// of the cell the ray enters the circumscribed sphere in is tried alone first.
+    fn entry(&self, ray: &Ray, offset: DVec3) -> Option<(f64, usize)> {
+        if let Some(hit) = self.walk(ray, self.cell_of(offset), true) {
+            return Some(hit);
+        }
+        // The entry face was not the guess: the best of its neighbours, else every face
+        // within reach, verified (a ray through a corner of the sphere may miss).
+        let (t, f) = match self.best_plane(ray, |visit| self.for_each_neighbour(offset, visit)) {
+            Some((t, f)) if self.face_contains(f, ray.at(t)) => (t, f),
+            _ => self.best_plane(ray, |visit| self.for_each_candidate(offset, visit))?,
+        };
+        self.face_contains(f, ray.at(t)).then_some((t, f))
+    }
+
+    /// Where a ray from inside leaves the polyhedron: the back-facing face whose plane it
+    /// crosses first, verified; the cell where it leaves the circumscribed sphere is tried
+    /// first, then every face.
+    fn exit(&self, ray: &Ray, offset: DVec3) -> Option<(f64, usize)> {
+        if let Some(hit) = self.walk(ray, self.cell_of(offset), false) {
+            return Some(hit);
+        }
+        let (t, f) = (0..self.faces.len())
+            .filter_map(|f| self.plane_hit(f, ray, false).map(|t| (t, f)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))?;
+        self.face_contains(f, ray.at(t)).then_some((t, f))
+    }
+
+    /// From face `f`, across the edge the ray's point on its plane lies beyond, until a face
+    /// holds its point (then it is the entry, or with `front` false the exit): `None` if
+    /// the walk meets a face the ray does not cross the right way or takes too long.
+    fn walk(&self, ray: &Ray, mut f: usize, front: bool) -> Option<(f64, usize)> {
+        for _ in 0..WALK_STEPS {
+            let t = self.plane_hit(f, ray, front)?;
+            match self.edge_beyond(f, ray.at(t)) {
+                None => return Some((t, f)),
+                Some(e) => f = self.across[f][e],
+            }
+        }
+        None
+    }
+
+    /// The edge of face `f` that `p` (on its plane) lies farthest beyond, or `None` if `p`
+    /// is inside (the tolerance of [`Self::face_contains`]).
+    fn edge_beyond(&self, f: usize, p: DVec3) -> Option<usize> {
+        let forms = &self.forms[f];
+        let eps = 1e-12 * self.sphere.radius * self.sphere.radius;
+        let (mut worst, mut edge) = (-eps, None);
+        for i in 0..self.faces[f].vertices.len() {
+            let side = forms.side(i, p);
+            if side < worst {
+                (worst, edge) = (side, Some(i));
+            }
+        }
+        edge
+    }
+
+    /// Where the ray crosses face `f`'s plane, if it crosses it from outside (`front`) or
+    /// from inside.
+    fn plane_hit(&self, f: usize, ray: &Ray, front: bool) -> Option<f64> {
+        let face = &self.faces[f];
+        let denom = face.normal.dot(ray.dir);
+        let facing = if front { denom < 0.0 } else { denom > 0.0 };
+        facing.then(|| (face.offset - face.normal.dot(ray.origin)) / denom)
+    }
+
+    /// The face of the (band, segment) cell that direction `offset` from the centre points
+    /// into, from angles good to 10⁻⁵ radians (callers verify the face).
+    fn cell_of(&self, offset: DVec3) -> usize {
+        let across = (offset.x * offset.x + offset.z * offset.z).sqrt();
+        let theta = fast_atan2(across, offset.y);
+        let phi = fast_atan2(offset.z, offset.x);
+        let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
+        let band = ((theta * (self.rings as f64 / PI)) as usize).min(self.rings - 1);
+        let seg = ((phi * (self.segments as f64 / (2.0 * PI))) as usize).min(self.segments - 1);
+        band * self.segments + seg
     }
 
     /// Among the faces `faces` visits, the front-facing one whose plane the ray crosses
@@ -209,34 +330,29 @@ impl PolySphere {
     /// Whether `p`, on face `f`'s plane, lies inside its polygon (edges included, with a
     /// tolerance of 1e-12 of the radius).
     fn face_contains(&self, f: usize, p: DVec3) -> bool {
-        let face = &self.faces[f];
-        let eps = 1e-12 * self.sphere.radius * self.sphere.radius;
-        let n = face.vertices.len();
-        (0..n).all(|i| {
-            let a = self.vertices[face.vertices[i]];
-            let b = self.vertices[face.vertices[(i + 1) % n]];
-            (b - a).cross(p - a).dot(face.normal) >= -eps
-        })
+        self.edge_beyond(f, p).is_none()
     }
 
     /// The triangle of face `f` that contains `p` (a quad is split along its first
     /// diagonal) and `p`'s barycentric coordinates in it.
     fn patch(&self, f: usize, p: DVec3) -> Patch {
-        let face = &self.faces[f];
-        let v = &face.vertices;
-        let tri = if v.len() == 3 {
-            [v[0], v[1], v[2]]
+        let (v, forms) = (&self.faces[f].vertices, &self.forms[f]);
+        let (vertices, wa, wb) = if v.len() == 3 {
+            ([v[0], v[1], v[2]], forms.side(1, p) * forms.inv_area[0], forms.side(2, p) * forms.inv_area[0])
         } else {
-            let (a, c) = (self.vertices[v[0]], self.vertices[v[2]]);
-            if (c - a).cross(p - a).dot(face.normal) >= 0.0 { [v[0], v[2], v[3]] } else { [v[0], v[1], v[2]] }
+            let (m, c) = forms.diagonal;
+            let diagonal = m.dot(p) - c;
+            if diagonal >= 0.0 {
+                (
+                    [v[0], v[2], v[3]],
+                    forms.side(2, p) * forms.inv_area[1],
+                    forms.side(3, p) * forms.inv_area[1],
+                )
+            } else {
+                ([v[0], v[1], v[2]], forms.side(1, p) * forms.inv_area[0], -diagonal * forms.inv_area[0])
+            }
         };
-        let [a, b, c] = tri.map(|i| self.vertices[i]);
-        let n = face.normal;
-        let area = (b - a).cross(c - a).dot(n);
-        let wa = (c - b).cross(p - b).dot(n) / area;
-        let wb = (a - c).cross(p - c).dot(n) / area;
-        let bary = [wa, wb, 1.0 - wa - wb];
-        Patch { face: f, vertices: tri, bary }
+        Patch { face: f, vertices, bary: [wa, wb, 1.0 - wa - wb] }
     }
 }
 
@@ -276,6 +392,55 @@ fn chord_bulge_bands(segments: usize, rings: usize) -> usize {
         })
         .max()
         .unwrap_or(0)
+}
+
+/// For each face, the face sharing each of its edges.
+fn across_edges(faces: &[Face]) -> Vec<[usize; 4]> {
+    let mut owner = std::collections::HashMap::new();
+    for (f, face) in faces.iter().enumerate() {
+        let n = face.vertices.len();
+        for k in 0..n {
+            owner.insert((face.vertices[k], face.vertices[(k + 1) % n]), f);
+        }
+    }
+    faces
+        .iter()
+        .map(|face| {
+            let n = face.vertices.len();
+            // The neighbour runs the shared edge the other way round.
+            std::array::from_fn(|k| {
+                let (a, b) = (face.vertices[k % n], face.vertices[(k + 1) % n]);
+                owner.get(&(b, a)).copied().unwrap_or(0)
+            })
+        })
+        .collect()
+}
+
+/// atan2(y, x) in (−π, π] to about 10⁻⁵ radians: a degree-11 odd polynomial for atan on
+/// [0, 1] and the octant symmetries. 0 for (0, 0).
+#[must_use]
+fn fast_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    if den == 0.0 {
+        return 0.0;
+    }
+    let z = num / den;
+    let z2 = z * z;
+    let p = -0.011_721_20f64;
+    let p = p * z2 + 0.052_653_32;
+    let p = p * z2 - 0.116_432_87;
+    let p = p * z2 + 0.193_543_46;
+    let p = p * z2 - 0.332_623_47;
+    let p = p * z2 + 0.999_977_26;
+    let mut a = z * p;
+    if ay > ax {
+        a = 0.5 * PI - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
 }
 
 /// Newell's polygon normal, normalised.
@@ -376,6 +541,45 @@ mod tests {
         let y = 0.95 * (PI / 8.0).sin();
         let circle_x = (1.0 - y * y).sqrt();
         assert!(p.intersect(&ray_at(circle_x - 1e-3, y)).is_none());
+    }
+
+    #[test]
+    fn fast_atan2_is_good_to_ten_microradians() {
+        for i in 0..10_000 {
+            let a = -PI + 2.0 * PI * f64::from(i) / 10_000.0;
+            for r in [1e-9, 1.0, 1e9] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                assert!((fast_atan2(y, x) - y.atan2(x)).abs() < 1e-5 || (a.abs() - PI).abs() < 1e-9, "{a}");
+            }
+        }
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn eye_inside_sees_the_far_wall() {
+        // From the centre every direction leaves through exactly one face, as brute force says.
+        let p = unit(16, 8);
+        for i in 0..2000 {
+            let k = f64::from(i);
+            let dir = DVec3::new((k * 0.37).sin(), (k * 0.91).cos(), (k * 0.53).sin() + 0.1).normalize();
+            let ray = Ray { origin: p.sphere.center + 0.2 * DVec3::new(0.3, -0.1, 0.2), dir };
+            let hit = p.intersect(&ray).expect("an eye inside always sees a wall");
+            let (t_out, face) = p
+                .faces
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.normal.dot(dir) > 0.0)
+                .map(|(i, f)| ((f.offset - f.normal.dot(ray.origin)) / f.normal.dot(dir), i))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .unwrap();
+            assert_close(hit.t, t_out, 1e-12);
+            let got = hit.patch.unwrap().face;
+            assert!(got == face || (hit.t - t_out).abs() < 1e-12, "{got} vs {face}");
+            assert!(hit.t > 0.0);
+        }
+        // Behind the eye, outside: nothing.
+        let away = Ray { origin: p.sphere.center + 3.0 * DVec3::Z, dir: DVec3::Z };
+        assert!(p.intersect(&away).is_none());
     }
 
     #[test]

@@ -380,10 +380,10 @@ impl<'a> Plan<'a> {
     fn nearest_traced(&self, ray: &crate::surface::Ray) -> Option<(usize, crate::surface::Hit)> {
         let mut best: Option<(usize, crate::surface::Hit)> = None;
         for (o, t) in self.traced.iter().enumerate() {
-            if let Some(hit) = t.intersect(ray) {
-                if best.as_ref().is_none_or(|(_, b)| hit.t < b.t) {
-                    best = Some((o, hit));
-                }
+            if let Some(hit) = t.intersect(ray)
+                && best.as_ref().is_none_or(|(_, b)| hit.t < b.t)
+            {
+                best = Some((o, hit));
             }
         }
         best

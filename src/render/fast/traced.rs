@@ -24,12 +24,12 @@ pub(super) struct TracedF<'a> {
 /// How a hit gets its colour.
 enum Colouring<'a> {
     /// Flat shading: one colour per face.
-    PerFace(Vec<[f32; 3]>),
+    Faces(Vec<[f32; 3]>),
     /// Gouraud shading: colours at the vertices, interpolated in f64.
-    PerVertex(Vec<Rgb>),
+    Vertices(Vec<Rgb>),
     /// The model at every hit, in f32 lanes, in a frame at `origin` with the world's axes;
     /// on a polygonal sphere with the interpolated vertex normals (Phong shading).
-    PerPixel { shader: Shader, origin: DVec3, poly: Option<&'a PolySphere> },
+    Pixels { shader: Shader, origin: DVec3, poly: Option<&'a PolySphere> },
 }
 
 /// What the shading stage needs of one lane's hit, in the object's frame.
@@ -51,8 +51,8 @@ impl<'a> TracedF<'a> {
     pub fn new(scene: &'a Scene, object: &'a Object, pow: PowMethod) -> TracedF<'a> {
         let total = |terms: &[crate::lighting::Terms]| terms.iter().map(|t| t.total()).collect::<Vec<Rgb>>();
         let colouring = match precompute(scene, object) {
-            Precomputed::PerFace(faces) => Colouring::PerFace(total(&faces).into_iter().map(f3).collect()),
-            Precomputed::PerVertex(vertices) => Colouring::PerVertex(total(&vertices)),
+            Precomputed::PerFace(faces) => Colouring::Faces(total(&faces).into_iter().map(f3).collect()),
+            Precomputed::PerVertex(vertices) => Colouring::Vertices(total(&vertices)),
             Precomputed::None => {
                 let origin = frame_origin(&object.surface);
                 let shader = Shader::new(scene, &|v| v, origin, &object.material, pow);
@@ -60,7 +60,7 @@ impl<'a> TracedF<'a> {
                     Surface::Polygonal(p) => Some(p),
                     _ => None,
                 };
-                Colouring::PerPixel { shader, origin, poly }
+                Colouring::Pixels { shader, origin, poly }
             }
         };
         TracedF { surface: &object.surface, colouring }
@@ -77,12 +77,12 @@ impl<'a> TracedF<'a> {
     pub fn colour(&self, hit: &Hit, camera: &Camera) -> LaneColour {
         let patch = hit.patch.as_ref();
         match (&self.colouring, patch) {
-            (Colouring::PerFace(faces), Some(p)) => LaneColour::Done(faces[p.face]),
-            (Colouring::PerVertex(vertices), Some(p)) => {
+            (Colouring::Faces(faces), Some(p)) => LaneColour::Done(faces[p.face]),
+            (Colouring::Vertices(vertices), Some(p)) => {
                 let c: Rgb = (0..3).map(|k| vertices[p.vertices[k]] * p.bary[k]).sum();
                 LaneColour::Done(f3(c))
             }
-            (Colouring::PerPixel { origin, poly, .. }, _) => {
+            (Colouring::Pixels { origin, poly, .. }, _) => {
                 let N = match (poly, patch) {
                     (Some(poly), Some(p)) => interpolated_normal(poly, p),
                     _ => hit.normal,
@@ -97,7 +97,7 @@ impl<'a> TracedF<'a> {
     /// The model at up to 8 points (lanes not hit are ignored by the caller).
     #[must_use]
     pub fn shade(&self, points: &[LanePoint; 8]) -> [f32x8; 3] {
-        let Colouring::PerPixel { shader, .. } = &self.colouring else { return [f32x8::ZERO; 3] };
+        let Colouring::Pixels { shader, .. } = &self.colouring else { return [f32x8::ZERO; 3] };
         let lanes = |f: fn(&LanePoint) -> [f32; 3]| {
             let mut v = [[0f32; 8]; 3];
             for (k, p) in points.iter().enumerate() {
