@@ -442,8 +442,8 @@ fn normal_rows(options: &BenchOptions) -> Result<Vec<Row>> {
     let with = |normals| {
         let mut s = scene.clone();
         for o in &mut s.objects {
-            if let Surface::Heightfield(h) = &mut o.surface {
-                h.normals = normals;
+            if let Surface::Heightfield(h) = &o.surface {
+                o.surface = Surface::Heightfield(h.clone().with_normals(normals));
             }
         }
         s

@@ -118,7 +118,7 @@ fn frame_origin(surface: &Surface) -> DVec3 {
         Surface::Polygonal(p) => p.sphere.center,
         Surface::Heightfield(h) => {
             let (lo, hi) = h.z_range();
-            (0.5 * (h.min + h.max)).extend(0.5 * (lo + hi))
+            (0.5 * (h.min() + h.max())).extend(0.5 * (lo + hi))
         }
     }
 }
@@ -127,7 +127,7 @@ fn frame_origin(surface: &Surface) -> DVec3 {
 #[must_use]
 pub(super) fn frame_size(h: &Heightfield) -> f64 {
     let (lo, hi) = h.z_range();
-    (h.max - h.min).max_element().max(hi - lo)
+    (h.max() - h.min()).max_element().max(hi - lo)
 }
 
 /// Where the eye sees an object's frame from, for the range rule.

@@ -99,9 +99,9 @@ fn heightfield_kinds() {
     );
     assert_eq!(s.objects.len(), 3);
     let Surface::Heightfield(h) = &s.objects[1].surface else { panic!() };
-    let HeightKind::Waves(w) = &h.kind else { panic!() };
+    let HeightKind::Waves(w) = h.kind() else { panic!() };
     assert_vec_close(w[0].direction.extend(0.0), DVec3::Y, 0.0);
-    assert_close(h.base, -1.0, 0.0);
+    assert_close(h.base(), -1.0, 0.0);
 }
 
 #[test]
@@ -262,7 +262,7 @@ fn heightmap_paths_stay_inside_the_scene_folder() {
     let opts = |allow| LoadOptions { base_dir: Some(inner.clone()), allow_outside_paths: allow };
     let ok = parse(&scene("inside.png"), "s.toml", &opts(false)).unwrap();
     let Surface::Heightfield(h) = &ok.objects[0].surface else { panic!() };
-    let HeightKind::Image(map) = &h.kind else { panic!() };
+    let HeightKind::Image(map) = h.kind() else { panic!() };
     assert_eq!((map.width, map.height), (4, 3));
     let err = parse(&scene("../outside.png"), "s.toml", &opts(false)).unwrap_err().to_string();
     assert!(err.contains("heightfield[0].image") && err.contains("--allow-outside-paths"), "{err}");

@@ -1,0 +1,214 @@
+//! Heightmaps: grayscale samples on a grid, interpolated by bicubic Catmull-Rom, and the
+//! bounds of that interpolant over blocks of cells.
+
+use glam::DVec2;
+
+/// A grayscale heightmap: samples in [0, 1] on a grid, interpolated by bicubic
+/// Catmull-Rom (C¹: continuous normals), times `scale`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeightMap {
+    /// Columns.
+    pub width: usize,
+    /// Rows; row 0 is the domain's max-y edge (the image seen from above, +y up).
+    pub height: usize,
+    /// Row-major samples in [0, 1].
+    pub samples: Vec<f32>,
+    /// Height of a white sample.
+    pub scale: f64,
+}
+
+impl HeightMap {
+    /// The sample at (col, row), clamped to the grid.
+    #[must_use]
+    pub(super) fn at(&self, col: isize, row: isize) -> f64 {
+        let c = col.clamp(0, self.width as isize - 1) as usize;
+        let r = row.clamp(0, self.height as isize - 1) as usize;
+        f64::from(self.samples[r * self.width + c])
+    }
+
+    /// scale·value and its gradient in domain units at grid point g; `size` is the domain's
+    /// extent (so grid cells are size/(n − 1) long).
+    #[must_use]
+    pub(super) fn sample(&self, g: DVec2, size: DVec2) -> (f64, DVec2) {
+        let (c0, r0) = (g.x.floor(), g.y.floor());
+        let (tx, ty) = (g.x - c0, g.y - r0);
+        let (wx, dwx) = catmull_rom(tx);
+        let (wy, dwy) = catmull_rom(ty);
+        let (mut h, mut hx, mut hy) = (0.0, 0.0, 0.0);
+        for (j, (wyj, dwyj)) in wy.iter().zip(dwy).enumerate() {
+            for (i, (wxi, dwxi)) in wx.iter().zip(dwx).enumerate() {
+                let s = self.at(c0 as isize + i as isize - 1, r0 as isize + j as isize - 1);
+                h += wxi * wyj * s;
+                hx += dwxi * wyj * s;
+                hy += wxi * dwyj * s;
+            }
+        }
+        let cell = DVec2::new(size.x / (self.width - 1) as f64, size.y / (self.height - 1) as f64);
+        // Rows grow towards −y.
+        (self.scale * h, self.scale * DVec2::new(hx / cell.x, -hy / cell.y))
+    }
+
+    /// (min, max, K per grid cell) of scale × the interpolant. Catmull-Rom stays within
+    /// [min − ½·Δ, max + ½·Δ] (Δ the largest step between neighbours); along one axis its
+    /// slope is at most 2·Δ per cell, times 1.25 (the sum of the other axis' |weights|),
+    /// so |∇| ≤ √2·2.5·Δ < 4·Δ per cell.
+    #[must_use]
+    pub(super) fn bounds(&self) -> (f64, f64, f64) {
+        let (mut lo, mut hi, mut step) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for r in 0..self.height as isize {
+            for c in 0..self.width as isize {
+                let s = self.at(c, r);
+                lo = lo.min(s);
+                hi = hi.max(s);
+                step = step.max((self.at(c + 1, r) - s).abs()).max((self.at(c, r + 1) - s).abs());
+            }
+        }
+        let pad = 0.5 * step;
+        let (a, b) = (self.scale * (lo - pad), self.scale * (hi + pad));
+        (a.min(b), a.max(b), 4.0 * self.scale.abs() * step)
+    }
+}
+
+/// Catmull-Rom weights for the 4 samples around t ∈ [0, 1) and their derivatives.
+#[must_use]
+fn catmull_rom(t: f64) -> ([f64; 4], [f64; 4]) {
+    let (t2, t3) = (t * t, t * t * t);
+    let w = [
+        0.5 * (-t3 + 2.0 * t2 - t),
+        0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+        0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+        0.5 * (t3 - t2),
+    ];
+    let d = [
+        0.5 * (-3.0 * t2 + 4.0 * t - 1.0),
+        0.5 * (9.0 * t2 - 10.0 * t),
+        0.5 * (-9.0 * t2 + 8.0 * t + 1.0),
+        0.5 * (3.0 * t2 - 2.0 * t),
+    ];
+    (w, d)
+}
+
+/// How far Catmull-Rom strays from its 4 × 4 samples, per unit of their range r = max − min
+/// (t ∈ [0, 1] along each axis; w, w′, w″ the weights and their derivatives):
+/// Σ|w| ≤ 1.25, so the product weights w_i·w_j (sum 1, absolute sum ≤ 1.5625) have
+/// negative ones adding up to at most 0.28125 and h ∈ [min − 0.28125·r, max + 0.28125·r]; Σw′ = Σw″ = 0 with Σ|w′| ≤ 3
+/// and Σ|w″| ≤ 12, so |∂h/∂x| ≤ 1.25·1.5·r, |∂²h/∂x²| ≤ 1.25·6·r and |∂²h/∂x∂y| ≤ 1.5·3·r
+/// per cell length (squared).
+const OVERSHOOT: f64 = 0.28125;
+const SLOPE: f64 = 1.875;
+const BEND: f64 = 7.5;
+const TWIST: f64 = 4.5;
+
+/// Bounds of scale × the interpolant over a block of grid cells.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct PatchBounds {
+    /// Lowest and highest value.
+    pub lo: f64,
+    pub hi: f64,
+    /// |∇| ≤ k in domain units.
+    pub k: f64,
+    /// ‖Hessian‖ ≤ m in domain units.
+    pub m: f64,
+}
+
+impl HeightMap {
+    /// Bounds over grid columns [c0, c1] and rows [r0, r1] (grid coordinates, cells of
+    /// `cell` domain units): from the samples that any point there interpolates.
+    #[must_use]
+    pub(super) fn patch_bounds(
+        &self,
+        cols: (usize, usize),
+        rows: (usize, usize),
+        cell: DVec2,
+    ) -> PatchBounds {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for r in rows.0 as isize - 1..=rows.1 as isize + 2 {
+            for c in cols.0 as isize - 1..=cols.1 as isize + 2 {
+                let s = self.at(c, r);
+                lo = lo.min(s);
+                hi = hi.max(s);
+            }
+        }
+        let (range, scale) = (hi - lo, self.scale.abs());
+        let (a, b) = (self.scale * (lo - OVERSHOOT * range), self.scale * (hi + OVERSHOOT * range));
+        let r = scale * range * 1.01;
+        let (hx, hy) = (SLOPE * r / cell.x, SLOPE * r / cell.y);
+        let (hxx, hyy, hxy) =
+            (BEND * r / (cell.x * cell.x), BEND * r / (cell.y * cell.y), TWIST * r / (cell.x * cell.y));
+        let m = (hxx * hxx + hyy * hyy + 2.0 * hxy * hxy).sqrt();
+        PatchBounds { lo: a.min(b), hi: a.max(b), k: hx.hypot(hy), m }
+    }
+}
+
+/// Catmull-Rom's weights as polynomials: `BASIS[i][a]` is the coefficient of t^a in w_i(t).
+const BASIS: [[f64; 4]; 4] =
+    [[0.0, -0.5, 1.0, -0.5], [1.0, 0.0, -2.5, 1.5], [0.0, 0.5, 2.0, -1.5], [0.0, 0.0, -0.5, 0.5]];
+
+/// Heightmaps with more grid cells than this are sampled directly (the patches would take
+/// 128 bytes per cell).
+const MAX_PATCHES: usize = 1 << 18;
+
+/// A heightmap's interpolant as one bicubic polynomial per grid cell, scale included:
+/// h = Σ c[a][b]·tx^a·ty^b at (tx, ty) ∈ [0, 1]² in the cell; evaluated by Horner's rule
+/// instead of weighting 16 samples each time.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Bicubic {
+    cols: usize,
+    rows: usize,
+    /// c[a][b] at index 4a + b, per cell, row-major.
+    coefficients: Vec<[f64; 16]>,
+    /// 1 / a grid cell's size in domain units.
+    inv_cell: DVec2,
+}
+
+impl Bicubic {
+    /// The patches of `map` over a domain of extent `size`, or `None` for a map too large.
+    #[must_use]
+    pub fn new(map: &HeightMap, size: DVec2) -> Option<Bicubic> {
+        let (cols, rows) = (map.width.checked_sub(1)?.max(1), map.height.checked_sub(1)?.max(1));
+        if cols * rows > MAX_PATCHES {
+            return None;
+        }
+        let coefficients =
+            (0..rows).flat_map(|r| (0..cols).map(move |c| (c, r))).map(|(c, r)| patch(map, c, r)).collect();
+        let inv_cell = DVec2::new(cols as f64 / size.x, rows as f64 / size.y);
+        Some(Bicubic { cols, rows, coefficients, inv_cell })
+    }
+
+    /// The cell holding grid point g and g's place (tx, ty) in it.
+    fn cell(&self, g: DVec2) -> (&[f64; 16], f64, f64) {
+        let c = (g.x.floor().max(0.0) as usize).min(self.cols - 1);
+        let r = (g.y.floor().max(0.0) as usize).min(self.rows - 1);
+        (&self.coefficients[r * self.cols + c], g.x - c as f64, g.y - r as f64)
+    }
+
+    /// h at grid point g.
+    #[must_use]
+    pub fn value(&self, g: DVec2) -> f64 {
+        let (c, tx, ty) = self.cell(g);
+        let r = |b: usize| ((c[12 + b] * tx + c[8 + b]) * tx + c[4 + b]) * tx + c[b];
+        ((r(3) * ty + r(2)) * ty + r(1)) * ty + r(0)
+    }
+
+    /// h and ∇h (domain units; rows grow towards −y) at grid point g.
+    #[must_use]
+    pub fn value_and_gradient(&self, g: DVec2) -> (f64, DVec2) {
+        let (c, tx, ty) = self.cell(g);
+        let r: [f64; 4] = std::array::from_fn(|b| ((c[12 + b] * tx + c[8 + b]) * tx + c[4 + b]) * tx + c[b]);
+        let dr: [f64; 4] = std::array::from_fn(|b| (3.0 * c[12 + b] * tx + 2.0 * c[8 + b]) * tx + c[4 + b]);
+        let h = ((r[3] * ty + r[2]) * ty + r[1]) * ty + r[0];
+        let hx = ((dr[3] * ty + dr[2]) * ty + dr[1]) * ty + dr[0];
+        let hy = (3.0 * r[3] * ty + 2.0 * r[2]) * ty + r[1];
+        (h, DVec2::new(hx * self.inv_cell.x, -hy * self.inv_cell.y))
+    }
+}
+
+/// c[a][b] = scale · Σ_i Σ_j BASIS[i][a]·BASIS[j][b]·s(c + i − 1, r + j − 1) for one cell.
+fn patch(map: &HeightMap, col: usize, row: usize) -> [f64; 16] {
+    let s = |i: usize, j: usize| map.at(col as isize + i as isize - 1, row as isize + j as isize - 1);
+    std::array::from_fn(|k| {
+        let (a, b) = (k / 4, k % 4);
+        let sum: f64 = (0..16).map(|q| BASIS[q % 4][a] * BASIS[q / 4][b] * s(q % 4, q / 4)).sum();
+        map.scale * sum
+    })
+}

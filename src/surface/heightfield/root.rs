@@ -1,0 +1,139 @@
+//! One-dimensional root finding along a ray: how far a function surely keeps its sign
+//! given bounds on its slope and curvature, and the refinement of a bracketed root.
+
+/// The first s > 0 where g + dg·s − ½·m·s² = 0 (∞ if none): how far a function at g > 0
+/// with slope dg and |second derivative| ≤ m surely stays positive. Written in the form
+/// that stays accurate as m → 0.
+#[must_use]
+pub(super) fn taylor_step(g: f64, dg: f64, m: f64) -> f64 {
+    let denominator = (dg * dg + 2.0 * m * g).sqrt() - dg;
+    if denominator.is_nan() {
+        0.0
+    } else if denominator > 0.0 {
+        2.0 * g / denominator
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Where a function at g > 0 with slope dg < 0 and |second derivative| ≤ m surely has
+/// reached 0 while still surely falling: the first zero s of the upper bound
+/// g + dg·s + ½·m·s², if there is one and dg + m·s < 0 (so exactly one root lies in [0, s]).
+#[must_use]
+pub(super) fn crossing_step(g: f64, dg: f64, m: f64) -> Option<f64> {
+    let discriminant = dg * dg - 2.0 * m * g;
+    if !(dg < 0.0 && discriminant >= 0.0) {
+        return None;
+    }
+    let s = 2.0 * g / (discriminant.sqrt() - dg);
+    (dg + m * s < 0.0 && s.is_finite()).then_some(s)
+}
+
+/// The root of g in [a, b], where g(a) = `ga` and g(b) = `gb` have opposite signs:
+/// regula falsi with the Illinois fix (an end kept twice in a row has its value halved),
+/// halving whenever the interpolated point is not strictly inside or the bracket failed to
+/// halve in three steps. It stops where |g| ≤ `g_tolerance`, where two successive
+/// estimates agree to 10⁻¹³ of the ray parameter, or where the bracket is two adjacent
+/// doubles; at most 200 evaluations.
+#[must_use]
+pub(super) fn refine(
+    g: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    mut ga: f64,
+    mut gb: f64,
+    g_tolerance: f64,
+) -> f64 {
+    let tolerance = 1e-13 * a.abs().max(b.abs()).max(1.0);
+    let mut kept = 0i8;
+    let mut width = b - a;
+    let mut previous = f64::NAN;
+    for i in 0..200 {
+        let mid = 0.5 * (a + b);
+        if mid <= a || mid >= b {
+            break;
+        }
+        let mut m = a - ga * (b - a) / (gb - ga);
+        if i % 3 == 2 {
+            if b - a > 0.5 * width {
+                m = mid;
+            }
+            width = b - a;
+        }
+        if !(m > a && m < b) {
+            m = mid;
+        }
+        let gm = g(m);
+        if gm.abs() <= g_tolerance || (m - previous).abs() <= tolerance {
+            return m;
+        }
+        previous = m;
+        if gm.signum() == ga.signum() {
+            (a, ga) = (m, gm);
+            if kept == 1 {
+                gb *= 0.5;
+            }
+            kept = 1;
+        } else {
+            (b, gb) = (m, gm);
+            if kept == -1 {
+                ga *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::assert_close;
+
+    #[test]
+    fn taylor_step_is_the_first_zero_of_the_lower_bound() {
+        // g = 1, dg = −1, m = 2: 1 − s − s² = 0 at s = (√5 − 1)/2.
+        assert_close(taylor_step(1.0, -1.0, 2.0), (5f64.sqrt() - 1.0) / 2.0, 1e-15);
+        // No curvature: the secant, or never when rising.
+        assert_close(taylor_step(0.5, -2.0, 0.0), 0.25, 1e-15);
+        assert_eq!(taylor_step(0.5, 1.0, 0.0), f64::INFINITY);
+        // Rising but curving down: 0.5 + s − s²/2 = 0 at s = 1 + √2.
+        assert_close(taylor_step(0.5, 1.0, 1.0), 1.0 + 2f64.sqrt(), 1e-14);
+        assert_eq!(taylor_step(0.5, f64::NAN, 1.0), 0.0);
+    }
+
+    #[test]
+    fn crossing_step_brackets_exactly_one_root() {
+        // A line: the exact root.
+        assert_close(crossing_step(0.5, -2.0, 0.0).unwrap(), 0.25, 1e-15);
+        // g = 0.1, dg = −1, m = 2: 0.1 − s + s² = 0 at s = (1 − √0.6)/2.
+        let s = crossing_step(0.1, -1.0, 2.0).unwrap();
+        assert_close(s, (1.0 - 0.6f64.sqrt()) / 2.0, 1e-15);
+        // Every function in the envelope is negative there: the lowest-curving one too.
+        assert!(0.1 - s + s * s <= 1e-15);
+        // Rising, or too far for the bound to reach 0: nothing.
+        assert!(crossing_step(0.1, 1.0, 2.0).is_none());
+        assert!(crossing_step(1.0, -1.0, 2.0).is_none());
+    }
+
+    #[test]
+    fn refine_converges_quickly() {
+        let calls = std::cell::Cell::new(0);
+        let g = |x: f64| {
+            calls.set(calls.get() + 1);
+            x * x * x - 2.0
+        };
+        let root = refine(g, 0.0, 3.0, -2.0, 25.0, 0.0);
+        let exact = 2f64.cbrt();
+        // Successive estimates agreeing to 10⁻¹³ leave an error of that order at most.
+        assert!((root - exact).abs() <= 1e-13 * exact, "{root} vs {exact}");
+        assert!(calls.get() < 40, "{} evaluations", calls.get());
+        // A root at an end of a flat-then-steep function still converges.
+        let h = |x: f64| if x < 0.9 { -1e-12 } else { x - 0.9 };
+        let r = refine(h, 0.0, 1.0, -1e-12, 0.1, 0.0);
+        assert!((r - 0.9).abs() < 1e-12, "{r}");
+        // With a tolerance on g it stops early, still inside the bracket and close to the root.
+        let r = refine(|x: f64| x * x - 2.0, 1.0, 2.0, -1.0, 2.0, 1e-13);
+        assert!((r * r - 2.0).abs() <= 1e-13, "{r}");
+    }
+}
