@@ -363,7 +363,69 @@ pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Ve
 
     progress("heightfield normals");
     rows.extend(normal_rows(options)?);
+
+    for (name, text) in KIND_SCENES {
+        progress(&format!("scene kinds: {name}"));
+        rows.extend(kind_rows(name, text, options)?);
+    }
     Ok((rows, self_error))
+}
+
+/// The scene-kind group: each kind of surface at 1 sample on the fast path and on the f64
+/// path (the reference of the fast path and the fallback outside f32-safe values).
+pub const KINDS: &str = "scene kinds, 1 sample (error at the polygonal size vs f64 at n/2 × n/2)";
+
+/// The scenes of the kind rows: a name and the scene file's text.
+pub const KIND_SCENES: &[(&str, &str)] = &[
+    ("plane, 3 lights", include_str!("../scenes/lights.toml")),
+    ("bumps", include_str!("../scenes/bumps.toml")),
+    ("waves", include_str!("../scenes/waves.toml")),
+    ("heightmap", include_str!("../scenes/heightmap.toml")),
+    ("waves, grazing", include_str!("../benches/scenes/grazing-waves.toml")),
+    ("bumps, grazing, orthographic", include_str!("../benches/scenes/grazing-bumps-ortho.toml")),
+    ("UV sphere 64×32 flat", include_str!("../benches/scenes/uv64-flat.toml")),
+    ("UV sphere 64×32 Gouraud", include_str!("../benches/scenes/uv64-gouraud.toml")),
+    ("UV sphere 64×32 Phong", include_str!("../benches/scenes/uv64-phong.toml")),
+    ("UV sphere 128×64 Phong", include_str!("../benches/scenes/uv128-phong.toml")),
+    ("spheres on bumps", include_str!("../benches/scenes/mixed.toml")),
+];
+
+/// `text` as a scene of `size`², 1 sample; heightmap files are read from the source tree's
+/// scenes/ folder.
+fn kind_scene(text: &str, size: u32) -> Result<Scene> {
+    let base_dir = Some(std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes")));
+    let mut s = Scene::from_toml(text, "bench scene", &LoadOptions { base_dir, allow_outside_paths: false })?;
+    (s.image.width, s.image.height, s.image.samples) = (size, size, 1);
+    Ok(s)
+}
+
+/// The f64 path's 8-bit image.
+fn f64_path(scene: &Scene) -> Vec<u8> {
+    encode(&render_linear(scene, &[Layer::Total]).expect("bench scene")[0], scene.image.encoding)
+        .data()
+        .to_vec()
+}
+
+/// Speed at `size`² (fast path and f64 path) and error at `poly_size`² against the f64 path
+/// at n/2 × n/2 samples, for one scene.
+fn kind_rows(name: &str, text: &str, options: &BenchOptions) -> Result<Vec<Row>> {
+    let timed = kind_scene(text, options.size)?;
+    let small = kind_scene(text, options.poly_size)?;
+    let mut converged = small.clone();
+    converged.image.samples = (options.reference_samples / 2).max(2);
+    let reference_bytes = f64_path(&converged);
+    let exact = f64_path(&small);
+    let fast = fast::render_rgba(&small, FastOptions::default());
+    let (t_fast, _) = time(options.runs.min(3), || render(&timed).expect("bench scene"));
+    let (t_f64, _) = time(options.runs.min(3), || f64_path(&timed));
+    let row = |path: &str, t: f64, bytes: &[u8]| Row {
+        group: KINDS,
+        variant: format!("{name}: {path}"),
+        mpix_s: Some(mpix(&timed, t)),
+        error: error8(bytes, &reference_bytes, None),
+        numeric: Some(error8(bytes, &exact, None)),
+    };
+    Ok(vec![row("fast path", t_fast, &fast), row("f64 path", t_f64, &exact)])
 }
 
 /// Cost of each model and how far apart their images are at α and 4α.

@@ -27,7 +27,7 @@ use crate::camera::{Camera, Projection};
 use crate::color::{Encoding, encode_channel, srgb_lut};
 use crate::lighting::{Emitter, Material};
 use crate::scene::{Antialias, Scene};
-use crate::surface::Surface;
+use crate::surface::{Hit, Ray, Surface};
 use glam::DVec3;
 use lanes::LANES;
 use rayon::prelude::*;
@@ -136,6 +136,8 @@ struct Plan<'a> {
     background_bytes: [u8; 4],
     /// Image-plane size of a pixel (orthographic: world units; perspective: tan units).
     step: [f64; 2],
+    /// The image plane's height: view_height, or 2·tan(fov_y/2) at unit distance.
+    plane_height: f64,
 }
 
 /// One pass of samples over a row: the sample's offset in its pixel and image-plane v.
@@ -185,7 +187,17 @@ impl<'a> Plan<'a> {
         for c in 0..3 {
             background_bytes[c] = encode_channel(bg[c], scene.image.encoding);
         }
-        Plan { scene, camera, spheres, traced, options, background, background_bytes, step }
+        Plan {
+            scene,
+            camera,
+            spheres,
+            traced,
+            options,
+            background,
+            background_bytes,
+            step,
+            plane_height: plane_h,
+        }
     }
 
     /// One row: sample, shade, accumulate in linear f32, then encode.
@@ -369,16 +381,27 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// The f64 path's ray for pixel `i` of this pass.
-    fn ray(&self, pass: Pass, i: usize) -> crate::surface::Ray {
+    /// The f64 path's ray for pixel `i` of this pass: [`Camera::ray`]'s arithmetic, with the
+    /// image plane's height (a tangent in perspective) computed once per image.
+    fn ray(&self, pass: Pass, i: usize) -> Ray {
         let s = self.scene.image;
         let u = (i as f64 + pass.offset) / f64::from(s.width) - 0.5;
-        self.camera.ray(u, pass.v, f64::from(s.width) / f64::from(s.height))
+        let (cam, h, aspect) = (&self.camera, self.plane_height, f64::from(s.width) / f64::from(s.height));
+        match cam.projection {
+            Projection::Orthographic { .. } => Ray {
+                origin: cam.eye + (u * aspect * h) * cam.right + (pass.v * h) * cam.up,
+                dir: cam.forward,
+            },
+            Projection::Perspective { .. } => {
+                let d = cam.forward + (u * aspect * h) * cam.right + (pass.v * h) * cam.up;
+                Ray { origin: cam.eye, dir: d.normalize() }
+            }
+        }
     }
 
     /// The nearest hit on a traced object (the first of equals, as on the f64 path).
-    fn nearest_traced(&self, ray: &crate::surface::Ray) -> Option<(usize, crate::surface::Hit)> {
-        let mut best: Option<(usize, crate::surface::Hit)> = None;
+    fn nearest_traced(&self, ray: &Ray) -> Option<(usize, Hit)> {
+        let mut best: Option<(usize, Hit)> = None;
         for (o, t) in self.traced.iter().enumerate() {
             if let Some(hit) = t.intersect(ray)
                 && best.as_ref().is_none_or(|(_, b)| hit.t < b.t)
@@ -443,5 +466,41 @@ fn sphere_f<'a>(
         center,
         radius,
         material: m,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::sample_uv;
+    use crate::scene::ImageSettings;
+
+    #[test]
+    fn rays_are_the_f64_paths_bit_for_bit() {
+        for projection in
+            [Projection::Orthographic { view_height: 2.7 }, Projection::Perspective { fov_y: 0.9 }]
+        {
+            let camera =
+                Camera::look_at(DVec3::new(0.3, -4.0, 2.5), DVec3::ZERO, DVec3::Z, projection).unwrap();
+            let image = ImageSettings { width: 37, height: 23, samples: 3, ..ImageSettings::default() };
+            let scene = Scene {
+                model: crate::lighting::SpecularModel::BlinnPhong,
+                ambient: DVec3::ZERO,
+                background: DVec3::ZERO,
+                image,
+                camera,
+                objects: Vec::new(),
+                lights: Vec::new(),
+            };
+            let plan = Plan::new(&scene, FastOptions::default());
+            for (i, j, k, l) in [(0, 0, 0, 0), (36, 22, 2, 2), (17, 5, 1, 0), (3, 19, 0, 2)] {
+                let n = f64::from(image.samples);
+                let v = 0.5 - (f64::from(j) + (f64::from(l) + 0.5) / n) / f64::from(image.height);
+                let pass = Pass { offset: (f64::from(k) + 0.5) / n, v, weight: 1.0 };
+                let (u, v) = sample_uv(i, j, k, l, image.samples, image.width, image.height);
+                let want = camera.ray(u, v, f64::from(image.width) / f64::from(image.height));
+                assert_eq!(plan.ray(pass, i as usize), want, "pixel ({i}, {j}) sample ({k}, {l})");
+            }
+        }
     }
 }

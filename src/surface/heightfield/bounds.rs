@@ -3,6 +3,7 @@
 //! exact or conservative for each kind, so that the march can skip the space above and
 //! below the surface and take safe steps near it.
 
+use super::heightmap::PatchBounds;
 use super::{Bump, HeightKind, HeightMap, Wave};
 use glam::DVec2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -49,7 +50,7 @@ impl CellGrid {
         min: DVec2,
         max: DVec2,
         n: (usize, usize),
-        bound: impl Fn(DVec2, DVec2) -> CellBounds,
+        bound: impl Fn(DVec2, DVec2, (usize, usize)) -> CellBounds,
     ) -> CellGrid {
         let (nx, ny) = n;
         let cell = (max - min) / DVec2::new(nx as f64, ny as f64);
@@ -58,7 +59,7 @@ impl CellGrid {
         for j in 0..ny {
             for i in 0..nx {
                 let lo = min + cell * DVec2::new(i as f64, j as f64) - pad;
-                bounds.push(bound(lo, lo + cell + 2.0 * pad));
+                bounds.push(bound(lo, lo + cell + 2.0 * pad, (i, j)));
             }
         }
         CellGrid { nx, ny, cell, bounds }
@@ -84,7 +85,7 @@ impl CellGrid {
         let n = cells(max - min, CELLS_PER_WIDTH * narrowest);
         // The sums are padded by a few ulps of the heights involved.
         let ulps = 1e-12 * (base.abs() + bumps.iter().map(|b| b.height.abs()).sum::<f64>());
-        Some(Self::build(min, max, n, |lo, hi| {
+        Some(Self::build(min, max, n, |lo, hi, _| {
             let mut c = CellBounds { lo: base - ulps, hi: base + ulps, k: 0.0, m: 0.0 };
             for b in bumps {
                 let (g_min, g_max, slope, curvature) = gaussian_bounds(b, lo, hi);
@@ -109,7 +110,7 @@ impl CellGrid {
         }
         let n = cells(max - min, CELLS_PER_WAVELENGTH * shortest);
         let ulps = 1e-12 * (base.abs() + waves.iter().map(|w| w.amplitude.abs()).sum::<f64>());
-        Some(Self::build(min, max, n, |lo, hi| {
+        Some(Self::build(min, max, n, |lo, hi, _| {
             let mut c = CellBounds { lo: base - ulps, hi: base + ulps, k: 0.0, m: 0.0 };
             for w in waves {
                 let b = wave_bounds(w, lo, hi);
@@ -125,25 +126,34 @@ impl CellGrid {
         }))
     }
 
-    /// The grid for a heightmap: one cell per grid cell (blocks of them past
-    /// [`MAX_IMAGE_CELLS`]), bounds from the samples each interpolates.
+    /// The grid for a heightmap: one cell per grid cell, bounded by its bicubic patch
+    /// ([`HeightMap::patch_bounds_exact`]); past [`MAX_IMAGE_CELLS`] per axis, blocks of
+    /// grid cells bounded by the samples they interpolate ([`HeightMap::patch_bounds`]).
     fn for_image(map: &HeightMap, base: f64, min: DVec2, max: DVec2) -> CellGrid {
-        let (gw, gh) = (map.width - 1, map.height - 1);
-        let n = (gw.clamp(1, MAX_IMAGE_CELLS), gh.clamp(1, MAX_IMAGE_CELLS));
+        let (gw, gh) = ((map.width - 1).max(1), (map.height - 1).max(1));
+        let n = (gw.min(MAX_IMAGE_CELLS), gh.min(MAX_IMAGE_CELLS));
         let size = max - min;
-        let grid_cell = DVec2::new(size.x / gw.max(1) as f64, size.y / gh.max(1) as f64);
+        let grid_cell = DVec2::new(size.x / gw as f64, size.y / gh as f64);
         let ulps = 1e-12 * (base.abs() + map.scale.abs());
-        Self::build(min, max, n, |lo, hi| {
-            // Grid columns grow with x, rows towards −y; the padded rectangle's range.
-            let to_grid =
-                |x: f64, extent: f64, cells: usize| (x / extent * cells as f64).clamp(0.0, cells as f64);
-            let cols = (to_grid(lo.x - min.x, size.x, gw).floor(), to_grid(hi.x - min.x, size.x, gw).ceil());
-            let rows = (to_grid(max.y - hi.y, size.y, gh).floor(), to_grid(max.y - lo.y, size.y, gh).ceil());
-            let b = map.patch_bounds(
-                (cols.0 as usize, cols.1 as usize),
-                (rows.0 as usize, rows.1 as usize),
-                grid_cell,
-            );
+        let (_, _, per_cell) = map.bounds();
+        let lipschitz = per_cell / grid_cell.min_element();
+        Self::build(min, max, n, |lo, hi, (i, j)| {
+            let b = if n == (gw, gh) {
+                // Grid rows grow towards −y. The padding, 10⁻³ of a cell, widens the values
+                // by the global slope times its length.
+                let b = map.patch_bounds_exact(i, gh - 1 - j, grid_cell);
+                let widen = lipschitz * 1e-3 * grid_cell.length();
+                PatchBounds { lo: b.lo - widen, hi: b.hi + widen, ..b }
+            } else {
+                let to_grid =
+                    |x: f64, extent: f64, cells: usize| (x / extent * cells as f64).clamp(0.0, cells as f64);
+                let cols =
+                    (to_grid(lo.x - min.x, size.x, gw).floor(), to_grid(hi.x - min.x, size.x, gw).ceil());
+                let rows =
+                    (to_grid(max.y - hi.y, size.y, gh).floor(), to_grid(max.y - lo.y, size.y, gh).ceil());
+                let (cols, rows) = ((cols.0 as usize, cols.1 as usize), (rows.0 as usize, rows.1 as usize));
+                map.patch_bounds(cols, rows, grid_cell)
+            };
             CellBounds { lo: base + b.lo - ulps, hi: base + b.hi + ulps, k: b.k, m: b.m }
         })
     }

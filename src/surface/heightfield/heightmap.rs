@@ -177,8 +177,9 @@ impl Bicubic {
 
     /// The cell holding grid point g and g's place (tx, ty) in it.
     fn cell(&self, g: DVec2) -> (&[f64; 16], f64, f64) {
-        let c = (g.x.floor().max(0.0) as usize).min(self.cols - 1);
-        let r = (g.y.floor().max(0.0) as usize).min(self.rows - 1);
+        // Truncation is the floor here (negatives and NaN become 0), without a libm call.
+        let c = (g.x.max(0.0) as usize).min(self.cols - 1);
+        let r = (g.y.max(0.0) as usize).min(self.rows - 1);
         (&self.coefficients[r * self.cols + c], g.x - c as f64, g.y - r as f64)
     }
 
@@ -201,6 +202,64 @@ impl Bicubic {
         let hy = (3.0 * r[3] * ty + 2.0 * r[2]) * ty + r[1];
         (h, DVec2::new(hx * self.inv_cell.x, -hy * self.inv_cell.y))
     }
+}
+
+impl HeightMap {
+    /// Bounds over grid cell (col, row) of `cell` domain units from its bicubic patch: the
+    /// ranges of the Bernstein coefficients of h and of its first and second derivatives
+    /// (a polynomial on [0, 1]² lies between its least and greatest Bernstein coefficient).
+    #[must_use]
+    pub(super) fn patch_bounds_exact(&self, col: usize, row: usize, cell: DVec2) -> PatchBounds {
+        let c = patch(self, col, row);
+        let coefficient = |a: usize, b: usize| c[4 * a + b];
+        let derivative = |da: usize, db: usize| {
+            let fall = |n: usize, d: usize| (0..d).map(|k| (n + d - k) as f64).product::<f64>();
+            let d: [[f64; 4]; 4] = std::array::from_fn(|a| {
+                std::array::from_fn(|b| {
+                    let inside = a + da < 4 && b + db < 4;
+                    if inside { fall(a, da) * fall(b, db) * coefficient(a + da, b + db) } else { 0.0 }
+                })
+            });
+            bernstein_range(&d, 3 - da, 3 - db)
+        };
+        let (lo, hi) = derivative(0, 0);
+        let abs = |(lo, hi): (f64, f64)| lo.abs().max(hi.abs()) * (1.0 + 1e-12);
+        let (hx, hy) = (abs(derivative(1, 0)) / cell.x, abs(derivative(0, 1)) / cell.y);
+        let hxx = abs(derivative(2, 0)) / (cell.x * cell.x);
+        let hyy = abs(derivative(0, 2)) / (cell.y * cell.y);
+        let hxy = abs(derivative(1, 1)) / (cell.x * cell.y);
+        let m = (hxx * hxx + hyy * hyy + 2.0 * hxy * hxy).sqrt();
+        let pad = 1e-12 * (lo.abs().max(hi.abs()));
+        PatchBounds { lo: lo - pad, hi: hi + pad, k: hx.hypot(hy), m }
+    }
+}
+
+/// The least and greatest Bernstein coefficient of Σ c[a][b]·x^a·y^b (degrees nx, ny ≤ 3)
+/// on [0, 1]²: bounds of its values there.
+#[must_use]
+fn bernstein_range(c: &[[f64; 4]; 4], nx: usize, ny: usize) -> (f64, f64) {
+    let binomial = |n: usize, k: usize| (0..k).map(|i| (n - i) as f64 / (i + 1) as f64).product::<f64>();
+    // b_i = Σ_{a ≤ i} C(i, a)/C(n, a) · c_a, along one axis.
+    let convert = |v: [f64; 4], n: usize| -> [f64; 4] {
+        std::array::from_fn(|i| {
+            if i > n { 0.0 } else { (0..=i).map(|a| binomial(i, a) / binomial(n, a) * v[a]).sum() }
+        })
+    };
+    let mut along_x = [[0.0; 4]; 4];
+    for b in 0..=ny {
+        let bx = convert([c[0][b], c[1][b], c[2][b], c[3][b]], nx);
+        for i in 0..=nx {
+            along_x[i][b] = bx[i];
+        }
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for row in along_x.iter().take(nx + 1) {
+        let by = convert(*row, ny);
+        for v in by.iter().take(ny + 1) {
+            (lo, hi) = (lo.min(*v), hi.max(*v));
+        }
+    }
+    (lo, hi)
 }
 
 /// c[a][b] = scale · Σ_i Σ_j BASIS[i][a]·BASIS[j][b]·s(c + i − 1, r + j − 1) for one cell.

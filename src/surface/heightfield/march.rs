@@ -224,7 +224,8 @@ impl GridAxis {
     /// The walk along one axis from coordinate `at`, in cells of `cell` from `min`.
     fn new(origin: f64, dir: f64, min: f64, cell: f64, n: usize, at: f64) -> GridAxis {
         let n = n as isize;
-        let index = (((at - min) / cell).floor().max(0.0) as isize).min(n - 1);
+        // Truncation is the floor here (negatives and NaN become 0), without a libm call.
+        let index = (((at - min) / cell).max(0.0) as isize).min(n - 1);
         let boundary = |i: isize| min + i as f64 * cell;
         let (step, next, delta) = if dir > 0.0 {
             (1, (boundary(index + 1) - origin) / dir, cell / dir)

@@ -33,6 +33,7 @@ mod march;
 mod root;
 #[cfg(test)]
 mod tests;
+mod trig;
 
 use heightmap::Bicubic;
 pub use heightmap::HeightMap;
@@ -260,8 +261,8 @@ impl Heightfield {
             }),
             HeightKind::Waves(waves) => waves.iter().fold((0.0, DVec2::ZERO), |(h, g), w| {
                 let k = TAU / w.wavelength;
-                let arg = k * w.direction.dot(p) + w.phase;
-                (h + w.amplitude * arg.sin(), g + w.amplitude * k * arg.cos() * w.direction)
+                let (sin, cos) = trig::sin_cos(k * w.direction.dot(p) + w.phase);
+                (h + w.amplitude * sin, g + w.amplitude * k * cos * w.direction)
             }),
             HeightKind::Image(map) => match &self.bicubic {
                 Some(b) => b.value_and_gradient(self.to_grid(p)),
@@ -307,7 +308,7 @@ impl Heightfield {
             HeightKind::Bumps(_) => self.gaussians.iter().map(|b| b.value(p - b.center)).sum(),
             HeightKind::Waves(waves) => waves
                 .iter()
-                .map(|w| w.amplitude * (TAU / w.wavelength * w.direction.dot(p) + w.phase).sin())
+                .map(|w| w.amplitude * trig::sin(TAU / w.wavelength * w.direction.dot(p) + w.phase))
                 .sum(),
             HeightKind::Image(_) if self.bicubic.is_some() => {
                 self.bicubic.as_ref().map_or(0.0, |b| b.value(self.to_grid(p)))

@@ -155,6 +155,12 @@ fn assert_cell_bounds_hold(hf: &Heightfield) {
         assert!(b.lo <= z && z <= b.hi, "{z} not in [{}, {}] at {p}", b.lo, b.hi);
         assert!(hf.gradient(p).length() <= b.k, "slope above {} at {p}", b.k);
         let step = 1e-5;
+        // A heightmap's second derivatives jump across cell edges: differences there are
+        // of two patches.
+        let near_edge = |c: f64| (c - c.round()).abs() < 2.0 * step / grid.cell.min_element();
+        if near_edge(cell.x) || near_edge(cell.y) {
+            continue;
+        }
         let hx = (hf.gradient(p + DVec2::X * step) - hf.gradient(p - DVec2::X * step)) / (2.0 * step);
         let hy = (hf.gradient(p + DVec2::Y * step) - hf.gradient(p - DVec2::Y * step)) / (2.0 * step);
         let (mean, half, off) = ((hx.x + hy.y) / 2.0, (hx.x - hy.y) / 2.0, (hx.y + hy.x) / 2.0);
