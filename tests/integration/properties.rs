@@ -16,9 +16,9 @@ use phongfig::lighting::{
     Attenuation, Emitter, Light, Lighting, Material, Rgb, SpecularModel, SpotCone, Term, Terms, reflect,
     shade, specular_factor,
 };
-use phongfig::render::{Layer, encode, render, render_linear};
+use phongfig::render::{Layer, encode, fast, render, render_linear};
 use phongfig::scene::{ImageSettings, LoadOptions, Object, Scene, Shading};
-use phongfig::surface::{Bump, HeightKind, Heightfield, PolySphere, Sphere, Surface, Wave};
+use phongfig::surface::{Bump, HeightKind, HeightMap, Heightfield, PolySphere, Sphere, Surface, Wave};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 use std::f64::consts::PI;
@@ -511,7 +511,8 @@ proptest! {
 }
 
 /// A mixed scene for the thread-count property: analytic and polygonal spheres (every
-/// shading), a heightfield (plane, bumps or waves) and lights of every kind.
+/// shading), a heightfield (plane, bumps, waves or a small heightmap) and lights of every
+/// kind.
 fn mixed_scene() -> impl Strategy<Value = Scene> {
     let shading = prop_oneof![Just(Shading::Flat), Just(Shading::Gouraud), Just(Shading::Phong)];
     let sphere = (
@@ -539,6 +540,9 @@ fn mixed_scene() -> impl Strategy<Value = Scene> {
         }),
         (0.01f64..0.3, 0.2f64..2.0, 0.0f64..2.0 * PI).prop_map(|(amplitude, wavelength, a)| {
             HeightKind::Waves(vec![Wave { amplitude, wavelength, direction: DVec2::from_angle(a), phase: a }])
+        }),
+        (prop::collection::vec(0.0f32..1.0, 20), -1.0f64..1.0).prop_map(|(samples, scale)| {
+            HeightKind::Image(HeightMap { width: 5, height: 4, samples, scale })
         }),
     ];
     let field = (kind, -1.5f64..-0.5, material()).prop_map(|(kind, base, material)| Object {
@@ -584,8 +588,8 @@ fn mixed_scene() -> impl Strategy<Value = Scene> {
 }
 
 /// On a rayon pool of `threads` threads: the f64 path's total and specular layers as raw
-/// f64 bits, and `render`'s RGBA bytes (the fast path when every object is an analytic
-/// sphere).
+/// f64 bits, and `render`'s RGBA bytes (the fast path, for every kind of object, whenever
+/// `fast::supports` the scene, as it does these).
 fn renders_on(threads: usize, scene: &Scene) -> (Vec<u64>, Vec<u8>) {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
@@ -603,7 +607,25 @@ proptest! {
     /// identical (tolerance 0) on a rayon pool of 1 thread and of 2–6 threads.
     #[test]
     fn image_is_identical_whatever_the_thread_count(scene in mixed_scene(), threads in 2usize..=6) {
+        prop_assert!(fast::supports(&scene), "the fast path takes every mixed scene");
         prop_assert!(renders_on(1, &scene) == renders_on(threads, &scene), "1 vs {} threads", threads);
+    }
+}
+
+proptest! {
+    #![proptest_config(config(48))]
+
+    /// Polygonal spheres and heightfields (every kind, every shading, every light, both
+    /// projections) on the fast path are within one 8-bit level of the f64 path on every
+    /// channel of every pixel: their hits are the f64 path's, only lighting is in f32.
+    /// (Analytic spheres are left out: their silhouettes are f32 on the fast path.)
+    #[test]
+    fn fast_path_within_one_level_on_polygons_and_heightfields(scene in mixed_scene()) {
+        let mut scene = scene;
+        scene.objects.retain(|o| !matches!(o.surface, Surface::Sphere(_)));
+        let (fast, exact) = (bytes(&scene), reference_bytes(&scene));
+        let worst = fast.iter().zip(&exact).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+        prop_assert!(worst <= 1, "{} levels", worst);
     }
 }
 
