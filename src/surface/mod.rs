@@ -10,7 +10,7 @@ mod polysphere;
 mod sphere;
 
 pub use heightfield::{Bump, HeightKind, HeightMap, Heightfield, Normals, Wave};
-pub use polysphere::{Face, PolySphere};
+pub use polysphere::{Face, FaceForms, PolySphere};
 pub use sphere::Sphere;
 
 use glam::DVec3;

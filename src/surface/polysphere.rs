@@ -58,13 +58,20 @@ pub struct PolySphere {
 /// A face's edges as linear forms, side_k(p) = m_k·p − c_k = ((b − a) × (p − a))·N for the
 /// edge a → b from vertex k to k + 1 (≥ 0 inside), a quad's first diagonal (vertex 0 to 2)
 /// likewise, and 1/area of each triangle ((b − a) × (c − a))·N, so that containment is a
-/// dot product per edge and barycentric coordinates are sides over areas.
+/// dot product per edge and barycentric coordinates are sides over areas: a point on the
+/// face's plane is in triangle [v0, v1, v2] (weights side_1/area_0 and −diagonal/area_0 of
+/// v0 and v1) where the diagonal's side is < 0, else in [v0, v2, v3] (side_2/area_1 and
+/// side_3/area_1), or in a triangle face [v0, v1, v2] (side_1/area_0, side_2/area_0).
 #[derive(Clone, Debug, PartialEq)]
-struct FaceForms {
-    m: [DVec3; 4],
-    c: [f64; 4],
-    diagonal: (DVec3, f64),
-    inv_area: [f64; 2],
+pub struct FaceForms {
+    /// m_k for each edge (unused past the face's vertex count).
+    pub m: [DVec3; 4],
+    /// c_k for each edge.
+    pub c: [f64; 4],
+    /// (m, c) of the diagonal from vertex 0 to vertex 2.
+    pub diagonal: (DVec3, f64),
+    /// 1/area of [v0, v1, v2] and of [v0, v2, v3].
+    pub inv_area: [f64; 2],
 }
 
 impl FaceForms {
@@ -160,6 +167,12 @@ impl PolySphere {
             ids.reverse();
         }
         Face { offset: normal.dot(pts[0]), vertices: ids, normal, centroid }
+    }
+
+    /// Face `f`'s edges and triangles as linear forms.
+    #[must_use]
+    pub fn forms(&self, f: usize) -> &FaceForms {
+        &self.forms[f]
     }
 
     /// Unit normal of the smooth sphere at vertex `i` (what Gouraud and Phong interpolate).

@@ -15,6 +15,7 @@
 #![allow(non_snake_case)] // N, L, V, H as in the lecture.
 
 mod lanes;
+mod poly;
 mod pow;
 mod shader;
 mod sphere;
@@ -337,7 +338,7 @@ impl<'a> Plan<'a> {
     }
 
     /// Adds the polygonal spheres and heightfields to a block: each lane's ray intersected
-    /// in f64 as on the f64 path, nearer hits coloured, per-pixel lighting in lanes.
+    /// as on the f64 path, nearer hits coloured, per-pixel lighting in lanes.
     fn traced_block(
         &self,
         block: Option<BlockColour>,
@@ -351,8 +352,9 @@ impl<'a> Plan<'a> {
         let mut owner = [usize::MAX; 8];
         let mut points = [LanePoint::default(); 8];
         let mut rgb = b.colour.map(|c| c.to_array());
-        for k in 0..lanes {
-            let Some((o, hit)) = self.nearest_traced(&self.ray(pass, first + k)) else { continue };
+        let rays: [Ray; 8] = std::array::from_fn(|k| self.ray(pass, first + k.min(lanes - 1)));
+        for (k, nearest) in self.nearest_traced(&rays, lanes).into_iter().enumerate() {
+            let Some((o, hit)) = nearest else { continue };
             if hit.t as f32 >= depth[k] {
                 continue;
             }
@@ -399,14 +401,17 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// The nearest hit on a traced object (the first of equals, as on the f64 path).
-    fn nearest_traced(&self, ray: &Ray) -> Option<(usize, Hit)> {
-        let mut best: Option<(usize, Hit)> = None;
+    /// Per lane, the nearest hit on a traced object (the first of equals, as on the f64
+    /// path).
+    fn nearest_traced(&self, rays: &[Ray; 8], lanes: usize) -> [Option<(usize, Hit)>; 8] {
+        let mut best: [Option<(usize, Hit)>; 8] = [None; 8];
         for (o, t) in self.traced.iter().enumerate() {
-            if let Some(hit) = t.intersect(ray)
-                && best.as_ref().is_none_or(|(_, b)| hit.t < b.t)
-            {
-                best = Some((o, hit));
+            for (k, hit) in t.hits(rays, lanes).into_iter().enumerate() {
+                if let Some(hit) = hit
+                    && best[k].as_ref().is_none_or(|(_, b)| hit.t < b.t)
+                {
+                    best[k] = Some((o, hit));
+                }
             }
         }
         best

@@ -5,6 +5,7 @@
 #![allow(non_snake_case)] // N, P, V as in the lecture.
 
 use super::lanes::V3;
+use super::poly::PolyLanes;
 use super::pow::PowMethod;
 use super::shader::{Shader, f3};
 use crate::camera::Camera;
@@ -19,6 +20,8 @@ use wide::f32x8;
 pub(super) struct TracedF<'a> {
     surface: &'a Surface,
     colouring: Colouring<'a>,
+    /// A polygonal sphere's faces in f32, to place a block's rays on them.
+    lanes: Option<PolyLanes<'a>>,
 }
 
 /// How a hit gets its colour.
@@ -63,13 +66,21 @@ impl<'a> TracedF<'a> {
                 Colouring::Pixels { shader, origin, poly }
             }
         };
-        TracedF { surface: &object.surface, colouring }
+        let lanes = match &object.surface {
+            Surface::Polygonal(p) => Some(PolyLanes::new(p)),
+            _ => None,
+        };
+        TracedF { surface: &object.surface, colouring, lanes }
     }
 
-    /// The first hit with t > 0, as on the f64 path.
+    /// The first hits with t > 0 of the first `lanes` rays, as on the f64 path (a
+    /// polygonal sphere's a block at a time, [`PolyLanes::hits`]).
     #[must_use]
-    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.surface.intersect(ray)
+    pub fn hits(&self, rays: &[Ray; 8], lanes: usize) -> [Option<Hit>; 8] {
+        match &self.lanes {
+            Some(poly) => poly.hits(rays, lanes),
+            None => std::array::from_fn(|k| if k < lanes { self.surface.intersect(&rays[k]) } else { None }),
+        }
     }
 
     /// The colour of a hit, or what shading it needs.
