@@ -24,7 +24,7 @@ use crate::error::Result;
 use crate::lighting::{Lighting, Rgb, SpecularModel, shade};
 use crate::render::coverage::disc_rect_area;
 use crate::render::fast::{self, EncodeMethod, FastOptions, PowMethod};
-use crate::render::{Layer, LinearImage, encode, render, render_linear};
+use crate::render::{Layer, LinearImage, encode, render, render_layers_f64, render_linear};
 use crate::scene::{Antialias, LoadOptions, Object, Scene, Shading};
 use crate::surface::{Normals, PolySphere, Sphere, Surface};
 use rayon::prelude::*;
@@ -417,7 +417,8 @@ fn kind_rows(name: &str, text: &str, options: &BenchOptions) -> Result<Vec<Row>>
     let exact = f64_path(&small);
     let fast = fast::render_rgba(&small, FastOptions::default());
     let (t_fast, _) = time(options.runs.min(3), || render(&timed).expect("bench scene"));
-    let (t_f64, _) = time(options.runs.min(3), || f64_path(&timed));
+    let (t_f64, _) =
+        time(options.runs.min(3), || render_layers_f64(&timed, &[Layer::Total]).expect("bench scene"));
     let row = |path: &str, t: f64, bytes: &[u8]| Row {
         group: KINDS,
         variant: format!("{name}: {path}"),

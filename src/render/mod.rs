@@ -76,6 +76,17 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
         let fast = |layer| fast::render_rgba(&scene_for_layer(scene, layer), fast::FastOptions::default());
         return Ok(layers.iter().map(|&layer| pixmap(fast(layer), s.width, s.height)).collect());
     }
+    render_layers_f64(scene, layers)
+}
+
+/// [`render_layers`] on the f64 path whatever the scene: the fast path's reference, and
+/// what scenes outside [`fast::supports`] get.
+///
+/// # Errors
+/// As [`render`].
+pub fn render_layers_f64(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
+    check(scene)?;
+    let s = scene.image;
     let prepared = Prepared::new(scene);
     let data = per_row(scene, layers.len(), 4, |j, out| {
         let row = prepared.row(j, layers);

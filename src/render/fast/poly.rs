@@ -79,38 +79,32 @@ impl<'a> PolyLanes<'a> {
     /// Places the lanes of `todo` that surely hit face `f` inside its polygon; the lanes
     /// left.
     fn place(&self, f: usize, b: &Block, todo: u32, hits: &mut [Option<Hit>; 8]) -> u32 {
+        let on = on_plane(&self.faces[f], b);
+        let placed = on.sure & todo;
+        if placed != 0 {
+            self.record(f, &on, placed, hits);
+        }
+        todo & !placed
+    }
+
+    /// The hits of the `placed` lanes on face `f`.
+    fn record(&self, f: usize, on: &OnPlane, placed: u32, hits: &mut [Option<Hit>; 8]) {
         let face = &self.faces[f];
-        let n = V3::splat(face.n);
-        let denom = n.dot(&b.d);
-        let t = (f32x8::splat(face.offset) - n.dot(&b.o)) / denom;
-        let p = b.o.add(&b.d.scale(t));
-        // Rounding of t grows as the plane turns edge-on: the margins grow with 1/|N·d|.
-        let slack = f32x8::splat(MARGIN * EPS * b.scale) * (f32x8::ONE - f32x8::ONE / denom);
-        let mut sure = denom.simd_lt(f32x8::splat(-MIN_FACING)) & t.simd_gt(slack);
-        let side = |k: usize| V3::splat(face.m[k]).dot(&p) - f32x8::splat(face.c[k]);
-        for k in 0..face.edges {
-            sure &= side(k).simd_gt(slack * f32x8::splat(face.m_len[k]));
-        }
-        let placed = sure.to_bitmask() & todo;
-        if placed == 0 {
-            return todo;
-        }
         let (md, cd) = face.diagonal;
-        let diagonal = V3::splat(md).dot(&p) - f32x8::splat(cd);
-        let (s1, s2, s3) = (side(1).to_array(), side(2).to_array(), side(3).to_array());
-        let (t, d, px, py, pz) =
-            (t.to_array(), diagonal.to_array(), p.x.to_array(), p.y.to_array(), p.z.to_array());
+        let diagonal = (V3::splat(md).dot(&on.p) - f32x8::splat(cd)).to_array();
+        let side = |k: usize| (V3::splat(face.m[k]).dot(&on.p) - f32x8::splat(face.c[k])).to_array();
+        let (s1, s2, s3) = (side(1), side(2), side(3));
+        let (t, px, py, pz) = (on.t.to_array(), on.p.x.to_array(), on.p.y.to_array(), on.p.z.to_array());
+        let normal = self.poly.faces[f].normal;
         let mut bits = placed;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let point =
-                self.poly.sphere.center + DVec3::new(f64::from(px[k]), f64::from(py[k]), f64::from(pz[k]));
-            let patch = self.patch(f, [s1[k], s2[k], s3[k]], d[k]);
-            let normal = self.poly.faces[f].normal;
+            let offset = DVec3::new(f64::from(px[k]), f64::from(py[k]), f64::from(pz[k]));
+            let patch = self.patch(f, [s1[k], s2[k], s3[k]], diagonal[k]);
+            let point = self.poly.sphere.center + offset;
             hits[k] = Some(Hit { t: f64::from(t[k]), point, normal, patch: Some(patch) });
         }
-        todo & !placed
     }
 
     /// The triangle of face `f` a point with these sides lies in, and its barycentrics
@@ -153,6 +147,31 @@ impl Block {
         }
         Block { o: V3::from_lanes(&o), d: V3::from_lanes(&d), scale: (2.0 * (scale + radius)) as f32 }
     }
+}
+
+/// A block's rays on a face's plane: where, and which lanes surely hit inside the face.
+struct OnPlane {
+    t: f32x8,
+    p: V3,
+    /// Bit k: lane k's ray faces the plane, has t > 0 and is inside every edge, each by a
+    /// margin above f32's rounding.
+    sure: u32,
+}
+
+/// The rays of block `b` on `face`'s plane.
+fn on_plane(face: &FaceF, b: &Block) -> OnPlane {
+    let n = V3::splat(face.n);
+    let denom = n.dot(&b.d);
+    let t = (f32x8::splat(face.offset) - n.dot(&b.o)) / denom;
+    let p = b.o.add(&b.d.scale(t));
+    // Rounding of t grows as the plane turns edge-on: the margins grow with 1/|N·d|.
+    let slack = f32x8::splat(MARGIN * EPS * b.scale) * (f32x8::ONE - f32x8::ONE / denom);
+    let mut sure = denom.simd_lt(f32x8::splat(-MIN_FACING)) & t.simd_gt(slack);
+    for k in 0..face.edges {
+        let side = V3::splat(face.m[k]).dot(&p) - f32x8::splat(face.c[k]);
+        sure &= side.simd_gt(slack * f32x8::splat(face.m_len[k]));
+    }
+    OnPlane { t, p, sure: sure.to_bitmask() }
 }
 
 /// Face `f` in f32 relative to `centre`.
