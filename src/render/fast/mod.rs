@@ -406,13 +406,11 @@ impl<'a> Plan<'a> {
     fn nearest_traced(&self, rays: &[Ray; 8], lanes: usize) -> [Option<(usize, Hit)>; 8] {
         let mut best: [Option<(usize, Hit)>; 8] = [None; 8];
         for (o, t) in self.traced.iter().enumerate() {
-            for (k, hit) in t.hits(rays, lanes).into_iter().enumerate() {
-                if let Some(hit) = hit
-                    && best[k].as_ref().is_none_or(|(_, b)| hit.t < b.t)
-                {
+            t.hits(rays, lanes, &mut |k, hit| {
+                if best[k].as_ref().is_none_or(|(_, b)| hit.t < b.t) {
                     best[k] = Some((o, hit));
                 }
-            }
+            });
         }
         best
     }

@@ -49,10 +49,8 @@ impl<'a> PolyLanes<'a> {
     }
 
     /// The hits of the first `lanes` rays, as [`PolySphere::intersect`] gives them (up to
-    /// f32 rounding in t, the point and the barycentric coordinates).
-    #[must_use]
-    pub fn hits(&self, rays: &[Ray; 8], lanes: usize) -> [Option<Hit>; 8] {
-        let mut hits = [None; 8];
+    /// f32 rounding in t, the point and the barycentric coordinates): `visit(lane, hit)`.
+    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, visit: &mut impl FnMut(usize, Hit)) {
         let block = Block::new(rays, lanes, self.poly.sphere.center, self.poly.sphere.radius);
         let mut todo = self.candidates(&block, lanes);
         while todo != 0 {
@@ -60,11 +58,10 @@ impl<'a> PolyLanes<'a> {
             todo &= todo - 1;
             let Some(hit) = self.poly.intersect(&rays[k]) else { continue };
             if let Some(p) = hit.patch {
-                todo = self.place(p.face, &block, todo, &mut hits);
+                todo = self.place(p.face, &block, todo, visit);
             }
-            hits[k] = Some(hit);
+            visit(k, hit);
         }
-        hits
     }
 
     /// The lanes whose rays may meet the circumscribed sphere (|perp| ≤ r, with a margin).
@@ -78,17 +75,17 @@ impl<'a> PolyLanes<'a> {
 
     /// Places the lanes of `todo` that surely hit face `f` inside its polygon; the lanes
     /// left.
-    fn place(&self, f: usize, b: &Block, todo: u32, hits: &mut [Option<Hit>; 8]) -> u32 {
+    fn place(&self, f: usize, b: &Block, todo: u32, visit: &mut impl FnMut(usize, Hit)) -> u32 {
         let on = on_plane(&self.faces[f], b);
         let placed = on.sure & todo;
         if placed != 0 {
-            self.record(f, &on, placed, hits);
+            self.record(f, &on, placed, visit);
         }
         todo & !placed
     }
 
     /// The hits of the `placed` lanes on face `f`.
-    fn record(&self, f: usize, on: &OnPlane, placed: u32, hits: &mut [Option<Hit>; 8]) {
+    fn record(&self, f: usize, on: &OnPlane, placed: u32, visit: &mut impl FnMut(usize, Hit)) {
         let face = &self.faces[f];
         let (md, cd) = face.diagonal;
         let diagonal = (V3::splat(md).dot(&on.p) - f32x8::splat(cd)).to_array();
@@ -103,7 +100,7 @@ impl<'a> PolyLanes<'a> {
             let offset = DVec3::new(f64::from(px[k]), f64::from(py[k]), f64::from(pz[k]));
             let patch = self.patch(f, [s1[k], s2[k], s3[k]], diagonal[k]);
             let point = self.poly.sphere.center + offset;
-            hits[k] = Some(Hit { t: f64::from(t[k]), point, normal, patch: Some(patch) });
+            visit(k, Hit { t: f64::from(t[k]), point, normal, patch: Some(patch) });
         }
     }
 
@@ -218,7 +215,8 @@ mod tests {
                     let d = target + DVec3::new(0.004 * l as f64, 0.0017 * l as f64, 0.0) - eye;
                     Ray { origin: eye, dir: d.normalize() }
                 });
-                let got = lanes.hits(&rays, 8);
+                let mut got = [None; 8];
+                lanes.hits(&rays, 8, &mut |k, hit| got[k] = Some(hit));
                 for (l, ray) in rays.iter().enumerate() {
                     let want = poly.intersect(ray);
                     match (got[l], want) {

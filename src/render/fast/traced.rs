@@ -74,12 +74,17 @@ impl<'a> TracedF<'a> {
     }
 
     /// The first hits with t > 0 of the first `lanes` rays, as on the f64 path (a
-    /// polygonal sphere's a block at a time, [`PolyLanes::hits`]).
-    #[must_use]
-    pub fn hits(&self, rays: &[Ray; 8], lanes: usize) -> [Option<Hit>; 8] {
+    /// polygonal sphere's a block at a time, [`PolyLanes::hits`]): `visit(lane, hit)`.
+    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, visit: &mut impl FnMut(usize, Hit)) {
         match &self.lanes {
-            Some(poly) => poly.hits(rays, lanes),
-            None => std::array::from_fn(|k| if k < lanes { self.surface.intersect(&rays[k]) } else { None }),
+            Some(poly) => poly.hits(rays, lanes, visit),
+            None => {
+                for (k, ray) in rays.iter().enumerate().take(lanes) {
+                    if let Some(hit) = self.surface.intersect(ray) {
+                        visit(k, hit);
+                    }
+                }
+            }
         }
     }
 

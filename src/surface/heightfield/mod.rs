@@ -294,9 +294,11 @@ impl Heightfield {
         };
         let point = ray.at(t);
         let p = point.truncate();
-        let normal = match self.normals {
-            Normals::Analytic => self.normal(p),
-            Normals::FiniteDifference { step } => self.normal_finite_difference(p, step),
+        let normal = match (self.normals, &self.kind) {
+            // normalize(0, 0, 1), exactly, without the work.
+            (Normals::Analytic, HeightKind::Plane) => DVec3::Z,
+            (Normals::Analytic, _) => self.normal(p),
+            (Normals::FiniteDifference { step }, _) => self.normal_finite_difference(p, step),
         };
         Some(Hit { t, point, normal, patch: None })
     }
