@@ -372,8 +372,9 @@ pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Ve
 }
 
 /// The scene-kind group: each kind of surface at 1 sample on the fast path and on the f64
-/// path (the reference of the fast path and the fallback outside f32-safe values).
-pub const KINDS: &str = "scene kinds, 1 sample (error at the polygonal size vs f64 at n/2 × n/2)";
+/// path (the reference of the fast path and the fallback outside f32-safe values). In the
+/// plot a line joins a scene's two points, labelled at the fast one.
+pub const KINDS: &str = "scene kinds, 1 sample (line: f64 path → fast path)";
 
 /// The scenes of the kind rows: a name and the scene file's text.
 pub const KIND_SCENES: &[(&str, &str)] = &[
@@ -592,6 +593,8 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
         let x = r.error.rms.max(floor);
         let ends = poly.first().zip(poly.last()).map(|(a, b)| (mesh_of(&a.variant), mesh_of(&b.variant)));
         let label = match ends {
+            // Each scene once, at its fast-path point; a line joins it to its f64 point.
+            _ if r.group == KINDS => r.variant.strip_suffix(": fast path").unwrap_or("").to_owned(),
             Some((coarse, fine)) if r.group == POLYGONAL => {
                 // Each line labelled at its coarse end; the fine ends, where the three
                 // lines meet, once.
@@ -607,7 +610,10 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
             _ => short_label(&r.variant),
         };
         match points.iter_mut().find(|p| p.0 == r.group && p.1 == x && (p.2 / y).ln().abs() < 0.08) {
-            Some(p) => p.3 = merge_labels(&p.3, &label),
+            Some(p) if !label.is_empty() => {
+                p.3 = if p.3.is_empty() { label } else { merge_labels(&p.3, &label) };
+            }
+            Some(_) => {}
             None => points.push((r.group, x, y, label)),
         }
     }
@@ -639,6 +645,13 @@ pub fn plot(rows: &[Row], title: &str) -> Result<crate::draw::Pixmap> {
                     .filter(|r| r.variant.starts_with(method))
                     .map(|r| (r.error.rms.max(floor), r.mpix_s.unwrap_or(1.0)))
                     .collect();
+                plot.polyline(&mut c, &line, &Stroke::new(1.2, colour));
+            }
+        }
+        if *group == KINDS {
+            for pair in rows.iter().filter(|r| r.group == KINDS).collect::<Vec<_>>().chunks(2) {
+                let line: Vec<(f64, f64)> =
+                    pair.iter().map(|r| (r.error.rms.max(floor), r.mpix_s.unwrap_or(1.0))).collect();
                 plot.polyline(&mut c, &line, &Stroke::new(1.2, colour));
             }
         }
