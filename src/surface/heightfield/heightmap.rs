@@ -238,12 +238,9 @@ impl HeightMap {
 /// on [0, 1]²: bounds of its values there.
 #[must_use]
 fn bernstein_range(c: &[[f64; 4]; 4], nx: usize, ny: usize) -> (f64, f64) {
-    let binomial = |n: usize, k: usize| (0..k).map(|i| (n - i) as f64 / (i + 1) as f64).product::<f64>();
     // b_i = Σ_{a ≤ i} C(i, a)/C(n, a) · c_a, along one axis.
     let convert = |v: [f64; 4], n: usize| -> [f64; 4] {
-        std::array::from_fn(|i| {
-            if i > n { 0.0 } else { (0..=i).map(|a| binomial(i, a) / binomial(n, a) * v[a]).sum() }
-        })
+        std::array::from_fn(|i| (0..=i.min(n)).map(|a| TO_BERNSTEIN[n][i][a] * v[a]).sum())
     };
     let mut along_x = [[0.0; 4]; 4];
     for b in 0..=ny {
@@ -262,12 +259,50 @@ fn bernstein_range(c: &[[f64; 4]; 4], nx: usize, ny: usize) -> (f64, f64) {
     (lo, hi)
 }
 
-/// c[a][b] = scale · Σ_i Σ_j BASIS[i][a]·BASIS[j][b]·s(c + i − 1, r + j − 1) for one cell.
+/// C(i, a)/C(n, a) at [n][i][a], for degrees n ≤ 3: monomial to Bernstein coefficients.
+const TO_BERNSTEIN: [[[f64; 4]; 4]; 4] = [
+    [[1.0, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4], [0.0; 4]],
+    [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+    [[1.0, 0.0, 0.0, 0.0], [1.0, 0.5, 0.0, 0.0], [1.0, 1.0, 1.0, 0.0], [0.0; 4]],
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [1.0, 1.0 / 3.0, 0.0, 0.0],
+        [1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0],
+        [1.0, 1.0, 1.0, 1.0],
+    ],
+];
+
+/// c[a][b] = scale · Σ_j BASIS[j][b] · Σ_i BASIS[i][a]·s(c + i − 1, r + j − 1) for one cell.
 fn patch(map: &HeightMap, col: usize, row: usize) -> [f64; 16] {
-    let s = |i: usize, j: usize| map.at(col as isize + i as isize - 1, row as isize + j as isize - 1);
+    let s: [[f64; 4]; 4] = std::array::from_fn(|j| {
+        std::array::from_fn(|i| map.at(col as isize + i as isize - 1, row as isize + j as isize - 1))
+    });
+    // Along x first: t[a][j] = Σ_i BASIS[i][a]·s[j][i].
+    let t: [[f64; 4]; 4] =
+        std::array::from_fn(|a| std::array::from_fn(|j| (0..4).map(|i| BASIS[i][a] * s[j][i]).sum()));
     std::array::from_fn(|k| {
         let (a, b) = (k / 4, k % 4);
-        let sum: f64 = (0..16).map(|q| BASIS[q % 4][a] * BASIS[q / 4][b] * s(q % 4, q / 4)).sum();
-        map.scale * sum
+        map.scale * (0..4).map(|j| BASIS[j][b] * t[a][j]).sum::<f64>()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bernstein_ranges_by_hand() {
+        // x³: Bernstein (0, 0, 0, 1).
+        let mut c = [[0.0; 4]; 4];
+        c[3][0] = 1.0;
+        assert_eq!(bernstein_range(&c, 3, 0), (0.0, 1.0));
+        // (x − ½)² = x² − x + ¼: Bernstein (¼, −¼, ¼), so [−¼, ¼] (the true range is [0, ¼]).
+        let mut c = [[0.0; 4]; 4];
+        (c[0][0], c[1][0], c[2][0]) = (0.25, -1.0, 1.0);
+        assert_eq!(bernstein_range(&c, 2, 0), (-0.25, 0.25));
+        // x·y on [0, 1]²: Bernstein (0, 0; 0, 1).
+        let mut c = [[0.0; 4]; 4];
+        c[1][1] = 1.0;
+        assert_eq!(bernstein_range(&c, 1, 1), (0.0, 1.0));
+    }
 }
