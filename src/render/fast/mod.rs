@@ -101,18 +101,25 @@ fn light_supported(scene: &Scene, l: &crate::lighting::Light) -> bool {
         }
 }
 
-/// The one rule per kind: a sphere's radius (a polygonal sphere's circumscribed one) or a
-/// heightfield's extent within [`RANGE`], its frame's centre within it of the eye, the
-/// material's coefficients within it.
+/// A heightfield is lit in one frame at the middle of its box, so points of it are up to
+/// half its extent from the frame's origin: beyond this extent f32 would lose more than
+/// about 10⁻⁴ of a unit there, which a light that close to the surface would show.
+const MAX_HEIGHTFIELD_EXTENT: f64 = 1e4;
+
+/// The one rule per kind: a sphere's radius (a polygonal sphere's circumscribed one) within
+/// [`RANGE`], a heightfield's extent within 10⁻¹² … [`MAX_HEIGHTFIELD_EXTENT`], the frame's
+/// centre within [`RANGE`] of the eye, the material's coefficients within [`RANGE`].
 fn object_supported(scene: &Scene, surface: &Surface, m: &Material) -> bool {
     let (lo, hi) = RANGE;
     let material_ok = [m.k_e, m.k_a, m.k_d, m.k_s].into_iter().all(small) && m.alpha <= hi;
-    let (size, centre) = match surface {
-        Surface::Sphere(s) => (s.radius, s.center),
-        Surface::Polygonal(p) => (p.sphere.radius, p.sphere.center),
-        Surface::Heightfield(h) => (traced::frame_size(h), traced::frame_centre(surface)),
+    let (size, top, centre) = match surface {
+        Surface::Sphere(s) => (s.radius, hi, s.center),
+        Surface::Polygonal(p) => (p.sphere.radius, hi, p.sphere.center),
+        Surface::Heightfield(h) => {
+            (traced::frame_size(h), MAX_HEIGHTFIELD_EXTENT, traced::frame_centre(surface))
+        }
     };
-    material_ok && (lo..=hi).contains(&size) && small(centre - scene.camera.eye)
+    material_ok && (lo..=top).contains(&size) && small(centre - scene.camera.eye)
 }
 
 /// Renders a scene into RGBA8 bytes (opaque, row-major).
@@ -477,6 +484,40 @@ mod tests {
     use super::*;
     use crate::camera::sample_uv;
     use crate::scene::ImageSettings;
+
+    #[test]
+    fn one_rule_per_kind_sends_huge_heightfields_to_the_f64_path() {
+        use crate::scene::Object;
+        use crate::surface::{HeightKind, Heightfield};
+        let camera = Camera::look_at(
+            DVec3::new(0.0, -5.0, 3.0),
+            DVec3::ZERO,
+            DVec3::Z,
+            Projection::Perspective { fov_y: 0.8 },
+        )
+        .unwrap();
+        let field = |half: f64| Object {
+            surface: Surface::Heightfield(Heightfield::new(
+                HeightKind::Plane,
+                0.0,
+                glam::DVec2::splat(-half),
+                glam::DVec2::splat(half),
+            )),
+            material: Material::default(),
+            shading: crate::scene::Shading::Phong,
+        };
+        let scene = |half| Scene {
+            model: crate::lighting::SpecularModel::BlinnPhong,
+            ambient: DVec3::ZERO,
+            background: DVec3::ZERO,
+            image: crate::scene::ImageSettings::default(),
+            camera,
+            objects: vec![field(half)],
+            lights: Vec::new(),
+        };
+        assert!(supports(&scene(200.0)));
+        assert!(!supports(&scene(1e5)));
+    }
 
     #[test]
     fn rays_are_the_f64_paths_bit_for_bit() {

@@ -130,7 +130,7 @@ impl CellGrid {
     /// ([`HeightMap::patch_bounds_exact`]); past [`MAX_IMAGE_CELLS`] per axis, blocks of
     /// grid cells bounded by the samples they interpolate ([`HeightMap::patch_bounds`]).
     fn for_image(map: &HeightMap, base: f64, min: DVec2, max: DVec2) -> CellGrid {
-        let (gw, gh) = ((map.width - 1).max(1), (map.height - 1).max(1));
+        let (gw, gh) = (map.width.saturating_sub(1).max(1), map.height.saturating_sub(1).max(1));
         let n = (gw.min(MAX_IMAGE_CELLS), gh.min(MAX_IMAGE_CELLS));
         let size = max - min;
         let grid_cell = DVec2::new(size.x / gw as f64, size.y / gh as f64);
