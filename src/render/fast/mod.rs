@@ -32,7 +32,7 @@ use crate::surface::{Hit, Ray, Surface};
 use glam::DVec3;
 use lanes::LANES;
 use rayon::prelude::*;
-use shader::Shader;
+use shader::{Shader, f3};
 use sphere::{Hit8, SphereF, orthographic_hit, perspective_hit};
 use traced::{LaneColour, LanePoint, TracedF};
 use wide::f32x8;
@@ -167,44 +167,29 @@ impl<'a> Plan<'a> {
     fn new(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
         let camera = scene.camera;
         let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
-        let plane_h = match camera.projection {
+        let plane_height = match camera.projection {
             Projection::Orthographic { view_height } => view_height,
             Projection::Perspective { fov_y } => 2.0 * (0.5 * fov_y).tan(),
         };
-        let step = [plane_h * (w / h) / w, plane_h / h];
-        let half_diag = 0.5 * step[0].hypot(step[1]) * 1.0001;
-        let spheres = scene
-            .objects
-            .iter()
-            .filter_map(|o| match o.surface {
-                Surface::Sphere(s) => {
-                    Some(sphere_f(scene, s.center, s.radius, &o.material, half_diag, options))
-                }
-                _ => None,
-            })
-            .collect();
-        let traced = scene
-            .objects
-            .iter()
-            .filter(|o| !matches!(o.surface, Surface::Sphere(_)))
-            .map(|o| TracedF::new(scene, o, options.pow))
-            .collect();
+        let step = [plane_height * (w / h) / w, plane_height / h];
         let bg = scene.background;
-        let background = [bg.x as f32, bg.y as f32, bg.z as f32];
-        let mut background_bytes = [255u8; 4];
-        for c in 0..3 {
-            background_bytes[c] = encode_channel(bg[c], scene.image.encoding);
-        }
+        let background_bytes =
+            std::array::from_fn(|c| if c < 3 { encode_channel(bg[c], scene.image.encoding) } else { 255 });
         Plan {
             scene,
             camera,
-            spheres,
-            traced,
+            spheres: sphere_frames(scene, 0.5 * step[0].hypot(step[1]) * 1.0001, options),
+            traced: scene
+                .objects
+                .iter()
+                .filter(|o| !is_sphere(o))
+                .map(|o| TracedF::new(scene, o, options.pow))
+                .collect(),
             options,
-            background,
+            background: f3(bg),
             background_bytes,
             step,
-            plane_height: plane_h,
+            plane_height,
         }
     }
 
@@ -454,6 +439,23 @@ fn list_edge_lanes(s: &SphereF, hit: &Hit8, list: &mut Vec<u32>, first: u32, lan
         list.push(first + bits.trailing_zeros());
         bits &= bits - 1;
     }
+}
+
+/// Whether an object is an analytic sphere.
+fn is_sphere(o: &crate::scene::Object) -> bool {
+    matches!(o.surface, Surface::Sphere(_))
+}
+
+/// The scene's analytic spheres in their frames; `half_diag` is half a pixel's diagonal on
+/// the image plane (coverage mode's edge band).
+fn sphere_frames(scene: &Scene, half_diag: f64, options: FastOptions) -> Vec<SphereF<'_>> {
+    let frame = |o| match o {
+        &crate::scene::Object { surface: Surface::Sphere(s), ref material, .. } => {
+            Some(sphere_f(scene, s.center, s.radius, material, half_diag, options))
+        }
+        _ => None,
+    };
+    scene.objects.iter().filter_map(frame).collect()
 }
 
 /// A sphere in its frame: centred on it, with the camera's axes (right, up, back).
