@@ -116,7 +116,7 @@ fn object_supported(scene: &Scene, surface: &Surface, m: &Material) -> bool {
         Surface::Sphere(s) => (s.radius, hi, s.center),
         Surface::Polygonal(p) => (p.sphere.radius, hi, p.sphere.center),
         Surface::Heightfield(h) => {
-            (traced::frame_size(h), MAX_HEIGHTFIELD_EXTENT, traced::frame_centre(surface))
+            (traced::frame_size(h), MAX_HEIGHTFIELD_EXTENT, traced::frame_origin(surface))
         }
     };
     material_ok && (lo..=top).contains(&size) && small(centre - scene.camera.eye)

@@ -127,8 +127,9 @@ impl<'a> TracedF<'a> {
 }
 
 /// Where an object's shading frame is: the polygonal sphere's centre, or the middle of the
-/// heightfield's bounding box.
-fn frame_origin(surface: &Surface) -> DVec3 {
+/// heightfield's bounding box (what the range rule measures from the eye, too).
+#[must_use]
+pub(super) fn frame_origin(surface: &Surface) -> DVec3 {
     match surface {
         Surface::Sphere(s) => s.center,
         Surface::Polygonal(p) => p.sphere.center,
@@ -139,15 +140,10 @@ fn frame_origin(surface: &Surface) -> DVec3 {
     }
 }
 
-/// The size of an object's frame: positions in it are at most about this large.
+/// The size of a heightfield's frame: its positions are at most about this far from the
+/// origin.
 #[must_use]
 pub(super) fn frame_size(h: &Heightfield) -> f64 {
     let (lo, hi) = h.z_range();
     (h.max() - h.min()).max_element().max(hi - lo)
-}
-
-/// Where the eye sees an object's frame from, for the range rule.
-#[must_use]
-pub(super) fn frame_centre(surface: &Surface) -> DVec3 {
-    frame_origin(surface)
 }
