@@ -57,4 +57,3 @@ echo '| scene | phongfig | POV-Ray | ratio |'
 echo '|---|---:|---:|---:|'
 compare "scenes/heightmap.toml" "$out/heightmap.pov" "$root/scenes/heightmap.toml"
 compare "64 × 32 UV sphere, flat, orthographic" "$out/uvsphere64.pov" "$here/uvsphere64.toml"
-cp "$out/pov.png" "$out/pf.png" /tmp/ 2>/dev/null || true
