@@ -183,7 +183,7 @@ impl Canvas {
     /// exactly at `tip`. The shaft stops inside the head, before it narrows to the
     /// shaft's width, so a thick shaft never pokes through the point. An arrow shorter
     /// than its head gets a proportionally smaller head; zero-length or non-finite
-    /// arrows draw nothing. Recorded as [`Drawn::Arrow`].
+    /// arrows draw nothing. Recorded as [`Item::Arrow`] (a [`super::Drawn::Arrow`] to the geometry checks).
     pub fn arrow(&mut self, tail: Point, tip: Point, style: &ArrowStyle) {
         let Some(geom) = arrow_geometry(tail, tip, style) else { return };
         let mut bounds = Rect::from_points(geom.head).unwrap_or_default();

@@ -328,7 +328,7 @@ impl Canvas {
     /// Draws label markup with `anchor`'s point of its box at `pos`; returns the box.
     ///
     /// Nothing is drawn (and an empty box at `pos` is returned) when `pos` or the style
-    /// size is not finite. The label is recorded as [`Drawn::Text`] unless it is empty.
+    /// size is not finite. The label is recorded as an [`Item::Text`] unless it is empty.
     pub fn text(&mut self, pos: Point, markup: &str, style: &TextStyle, anchor: Anchor) -> Rect {
         self.text_rotated(pos, markup, style, anchor, 0.0)
     }

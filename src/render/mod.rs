@@ -81,8 +81,8 @@ pub struct LinearImage {
     pub pixels: Vec<Rgb>,
 }
 
-/// Renders the scene's total colour: through the fast f32 path ([`fast`]) when every object
-/// is an analytic sphere, else through the f64 path of this module.
+/// Renders the scene's total colour: through the fast path ([`fast`]) when [`fast::supports`]
+/// the scene, else through the f64 path of this module.
 ///
 /// # Errors
 /// [`crate::Error::Invalid`] for a scene that breaks a rule of [`Scene::validate`].
@@ -106,6 +106,17 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
         let fast = |layer| fast::render_rgba(&scene_for_layer(scene, layer), fast::FastOptions::default());
         return Ok(layers.iter().map(|&layer| pixmap(fast(layer), s.width, s.height)).collect());
     }
+    render_layers_f64(scene, layers)
+}
+
+/// [`render_layers`] on the f64 path whatever the scene: the fast path's reference, and
+/// what scenes outside [`fast::supports`] get.
+///
+/// # Errors
+/// As [`render`].
+pub fn render_layers_f64(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
+    check_f64(scene)?;
+    let s = scene.image;
     let prepared = Prepared::new(scene);
     let data = per_row(scene, layers.len(), 4, |j, out| {
         let row = prepared.row(j, layers);
@@ -115,6 +126,20 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
         }
     });
     Ok(data.into_iter().map(|d| pixmap(d, s.width, s.height)).collect())
+}
+
+/// What the f64 path takes: a valid scene, sampled regularly (coverage antialiasing exists
+/// only on the fast path).
+fn check_f64(scene: &Scene) -> Result<()> {
+    scene.validate()?;
+    if scene.image.antialias == Antialias::Coverage {
+        return Err(crate::Error::Invalid {
+            file: "scene".into(),
+            key: "image.antialias".into(),
+            message: "the f64 path samples regularly; \"coverage\" exists only in render".into(),
+        });
+    }
+    Ok(())
 }
 
 /// Fills `layers` buffers of `width × height × unit` elements, rows in parallel: `fill(j,
@@ -162,14 +187,7 @@ fn pixmap(data: Vec<u8>, width: u32, height: u32) -> Pixmap {
 /// # Errors
 /// As [`render`]; coverage antialiasing exists only on the fast path.
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
-    scene.validate()?;
-    if scene.image.antialias == Antialias::Coverage {
-        return Err(crate::Error::Invalid {
-            file: "scene".into(),
-            key: "image.antialias".into(),
-            message: "render_linear samples regularly; \"coverage\" exists only in render".into(),
-        });
-    }
+    check_f64(scene)?;
     let prepared = Prepared::new(scene);
     let data = per_row(scene, layers.len(), 1, |j, out| out.copy_from_slice(&prepared.row(j, layers)));
     let (width, height) = (scene.image.width, scene.image.height);
@@ -188,7 +206,7 @@ pub fn encode(img: &LinearImage, encoding: Encoding) -> Pixmap {
 }
 
 /// Terms computed once per face or per vertex, before the pixel loop.
-enum Precomputed {
+pub(crate) enum Precomputed {
     None,
     PerFace(Vec<Terms>),
     PerVertex(Vec<Terms>),
@@ -204,25 +222,8 @@ struct Prepared<'a> {
 impl<'a> Prepared<'a> {
     fn new(scene: &'a Scene) -> Prepared<'a> {
         let lighting = scene.lighting();
-        let mut p = Prepared { scene, lighting, precomputed: Vec::new() };
-        p.precomputed = scene.objects.iter().map(|o| p.precompute(o)).collect();
-        p
-    }
-
-    fn precompute(&self, object: &Object) -> Precomputed {
-        let Surface::Polygonal(poly) = &object.surface else {
-            return Precomputed::None;
-        };
-        let shade_at = |p, n| shade(p, n, self.scene.camera.view_vector(p), &object.material, &self.lighting);
-        match object.shading {
-            Shading::Flat => {
-                Precomputed::PerFace(poly.faces.iter().map(|f| shade_at(f.centroid, f.normal)).collect())
-            }
-            Shading::Gouraud => Precomputed::PerVertex(
-                (0..poly.vertices.len()).map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i))).collect(),
-            ),
-            Shading::Phong => Precomputed::None,
-        }
+        let precomputed = scene.objects.iter().map(|o| precompute(scene, o)).collect();
+        Prepared { scene, lighting, precomputed }
     }
 
     /// One row of every layer, layer after layer.
@@ -284,8 +285,27 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// A polygonal sphere's terms per face (flat shading) or per vertex (Gouraud shading).
+pub(crate) fn precompute(scene: &Scene, object: &Object) -> Precomputed {
+    let Surface::Polygonal(poly) = &object.surface else {
+        return Precomputed::None;
+    };
+    let lighting = scene.lighting();
+    let shade_at = |p, n| shade(p, n, scene.camera.view_vector(p), &object.material, &lighting);
+    match object.shading {
+        Shading::Flat => {
+            Precomputed::PerFace(poly.faces.iter().map(|f| shade_at(f.centroid, f.normal)).collect())
+        }
+        Shading::Gouraud => Precomputed::PerVertex(
+            (0..poly.vertices.len()).map(|i| shade_at(poly.vertices[i], poly.vertex_normal(i))).collect(),
+        ),
+        Shading::Phong => Precomputed::None,
+    }
+}
+
 /// Phong shading's normal: the vertex normals interpolated and renormalised.
-fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
+#[must_use]
+pub(crate) fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
     let n: glam::DVec3 = (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum();
     n.try_normalize().unwrap_or(poly.faces[p.face].normal)
 }

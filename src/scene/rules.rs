@@ -101,7 +101,7 @@ fn polygons(objects: &[Object]) -> u64 {
 
 fn heightmap_pixels(objects: &[Object]) -> u64 {
     let pixels = |o: &Object| match &o.surface {
-        Surface::Heightfield(h) => match &h.kind {
+        Surface::Heightfield(h) => match h.kind() {
             HeightKind::Image(map) => Some(map.width as u64 * map.height as u64),
             _ => None,
         },
@@ -459,8 +459,8 @@ fn polysphere(key: &str, p: &PolySphere) -> Rule {
 }
 
 fn heightfield_surface(key: &str, h: &Heightfield) -> Rule {
-    heightfield(key, &h.kind, h.base, h.min, h.max)?;
-    match h.normals {
+    heightfield(key, h.kind(), h.base(), h.min(), h.max())?;
+    match h.normals() {
         Normals::Analytic => Ok(()),
         Normals::FiniteDifference { step } => length(&format!("{key}.normals.step"), step),
     }

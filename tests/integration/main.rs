@@ -5,6 +5,7 @@
 
 mod cli;
 mod custom;
+mod fast_paths;
 mod figures;
 mod hostile;
 mod properties;
