@@ -7,7 +7,7 @@ use crate::camera::Camera;
 use crate::draw::{Anchor, Canvas, Color, HAlign, Point, Rect, Stroke, TextStyle, caption_height, measure};
 use crate::error::{Error, Result};
 use crate::lighting::{Emitter, Light, Material, Rgb};
-use crate::render::{Layer, render, render_layers};
+use crate::render::{Layer, render_layers};
 use crate::scene::{Object, Scene, Shading};
 use crate::surface::{Sphere, Surface};
 use glam::DVec3;
@@ -80,6 +80,46 @@ pub fn device_size(rect: Rect, options: &Options) -> (u32, u32) {
     (px(rect.width()), px(rect.height()))
 }
 
+thread_local! {
+    /// The panels rendered by the figure being built on this thread, while a build of
+    /// several languages of one figure is under way ([`with_shared_renders`]): its English
+    /// and Russian versions render the very same scenes.
+    static RENDERS: std::cell::RefCell<Option<Vec<(String, Layer, crate::draw::Pixmap)>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` with the panels it renders kept, so that a scene rendered twice (the same
+/// figure in another language) is rendered once. Scenes have no `Hash` (they hold floats);
+/// their `Debug` text, which prints every field, is the key.
+pub fn with_shared_renders<R>(f: impl FnOnce() -> R) -> R {
+    RENDERS.with(|r| *r.borrow_mut() = Some(Vec::new()));
+    let out = f();
+    RENDERS.with(|r| *r.borrow_mut() = None);
+    out
+}
+
+/// `layer` of `scene` through [`render_layers`], or the copy [`with_shared_renders`] kept.
+///
+/// # Errors
+/// As [`render_layers`].
+pub fn render_panel(scene: &Scene, layer: Layer) -> Result<crate::draw::Pixmap> {
+    let key = RENDERS.with(|r| r.borrow().is_some()).then(|| format!("{scene:?}"));
+    if let Some(k) = &key {
+        let hit = RENDERS.with(|r| {
+            r.borrow()
+                .as_ref()
+                .and_then(|v| v.iter().find(|(s, l, _)| s == k && *l == layer).map(|e| e.2.clone()))
+        });
+        if let Some(p) = hit {
+            return Ok(p);
+        }
+    }
+    let image = render_layers(scene, &[layer])?.remove(0);
+    if let Some(k) = key {
+        RENDERS.with(|r| r.borrow_mut().as_mut().map(|v| v.push((k, layer, image.clone()))));
+    }
+    Ok(image)
+}
+
 /// Renders `scene` at the device size of `rect` with n × n samples and draws it there.
 ///
 /// # Errors
@@ -91,7 +131,7 @@ pub fn draw_render(
     samples: u32,
     options: &Options,
 ) -> Result<()> {
-    let image = render(&sized(scene, rect, samples, options))?;
+    let image = render_panel(&sized(scene, rect, samples, options), Layer::Total)?;
     canvas.group("panel", |c| c.draw_image(&image, rect));
     Ok(())
 }
@@ -109,8 +149,8 @@ pub fn draw_layers(
     options: &Options,
 ) -> Result<()> {
     for &(layer, rect) in panels {
-        let images = render_layers(&sized(scene, rect, samples, options), &[layer])?;
-        canvas.group("panel", |c| c.draw_image(&images[0], rect));
+        let image = render_panel(&sized(scene, rect, samples, options), layer)?;
+        canvas.group("panel", |c| c.draw_image(&image, rect));
     }
     Ok(())
 }

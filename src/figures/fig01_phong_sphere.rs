@@ -15,7 +15,7 @@ use crate::camera::{Camera, Projection};
 use crate::draw::{Axis, Canvas, Corner, Grid, HAlign, Pixmap, Plot, Point, Rect, Stroke};
 use crate::error::Result;
 use crate::lighting::{Material, Rgb, SpecularModel, reflect};
-use crate::render::render;
+use crate::render::Layer;
 use crate::scene::{Object, Scene, Shading};
 use crate::surface::{PolySphere, Sphere, Surface};
 use glam::DVec3;
@@ -160,7 +160,8 @@ pub fn shade_panel(
     options: &Options,
 ) -> Result<Pixmap> {
     panel_title(c, title, panel.title, options);
-    let pixels = render(&common::sized(&scene(panel.shading), image, SAMPLES, options))?;
+    let pixels =
+        common::render_panel(&common::sized(&scene(panel.shading), image, SAMPLES, options), Layer::Total)?;
     c.group("panel", |c| c.draw_image(&pixels, image));
     let note = Rect::from_xywh(image.left, image.bottom + 2.0, image.width(), NOTE_H - 2.0);
     c.caption(note, panel.note.get(options.lang), &note_style(), HAlign::Center);

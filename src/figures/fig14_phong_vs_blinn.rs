@@ -17,7 +17,7 @@ use crate::draw::{Anchor, Canvas, Color, HAlign, Pixmap, Point, Rect, Stroke, me
 use crate::error::Result;
 use crate::lighting::{Attenuation, Emitter, Light, Material, Rgb, SpecularModel};
 use crate::metrics::error8;
-use crate::render::render;
+use crate::render::Layer;
 use crate::scene::{Antialias, ImageSettings, Object, Scene, Shading};
 use crate::surface::{HeightKind, Heightfield, Surface};
 use glam::{DVec2, DVec3};
@@ -307,7 +307,7 @@ fn build(options: &Options) -> Result<Canvas> {
             // panel (its dark far pixels may match the unseen background's black).
             let background =
                 (col < SPHERE_ALPHAS.len()).then(|| encode_rgb(scene.background, scene.image.encoding));
-            let image = render(&common::sized(&scene, rect, 1, options))?;
+            let image = common::render_panel(&common::sized(&scene, rect, 1, options), Layer::Total)?;
             c.group("panel", |c| c.draw_image(&image, rect));
             if col == SPHERE_ALPHAS.len() {
                 plane_overlay(&mut c, &scene, rect, row == 0, options);
@@ -416,7 +416,7 @@ mod tests {
                 let want =
                     if col < SPHERE_ALPHAS.len() { Antialias::Coverage } else { Antialias::Supersample };
                 assert_eq!(sized.image.antialias, want);
-                render(&sized).unwrap();
+                crate::render::render(&sized).unwrap();
             }
         }
     }

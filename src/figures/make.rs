@@ -107,9 +107,30 @@ pub fn build(
     options: &Options,
     raster_scale: f32,
 ) -> Result<Vec<(PathBuf, Vec<u8>)>> {
-    let per_job: Vec<Vec<(PathBuf, Vec<u8>)>> =
-        jobs.par_iter().map(|job| build_job(job, formats, options, raster_scale)).collect::<Result<_>>()?;
-    Ok(per_job.into_iter().flatten().collect())
+    // One task per figure, its languages in turn, so that they share their panels'
+    // renders (the scenes are the same in every language).
+    let mut groups: Vec<Vec<&Job>> = Vec::new();
+    for job in jobs {
+        match groups.iter_mut().find(|g| g[0].figure.id == job.figure.id) {
+            Some(g) => g.push(job),
+            None => groups.push(vec![job]),
+        }
+    }
+    let built: Vec<Vec<(PathBuf, Vec<u8>)>> = groups
+        .par_iter()
+        .map(|group| {
+            common::with_shared_renders(|| {
+                let files = group.iter().map(|job| build_job(job, formats, options, raster_scale));
+                files.collect::<Result<Vec<_>>>().map(|f| f.into_iter().flatten().collect())
+            })
+        })
+        .collect::<Result<_>>()?;
+    // Back in the jobs' order.
+    let mut all: Vec<(PathBuf, Vec<u8>)> = built.into_iter().flatten().collect();
+    let position =
+        |p: &PathBuf| jobs.iter().position(|j| p.starts_with(&j.stem) || p.with_extension("") == j.stem);
+    all.sort_by_key(|(p, _)| position(p));
+    Ok(all)
 }
 
 fn build_job(
