@@ -456,3 +456,35 @@ fn scenes_beyond_the_f32_safe_range_are_refused_like_files() {
     bright.background = Rgb::splat(1e39);
     assert!(render(&bright).unwrap_err().to_string().contains("background[0]"));
 }
+
+#[test]
+fn very_sharp_highlights_zoomed_in_stay_within_a_level_of_the_f64_path() {
+    // Shininess 10⁶ … 10⁸, the camera zoomed onto the highlight so that it covers many
+    // pixels: cosines within 10⁻⁸ of 1, which f32 cannot tell from 1 (or rounds above it).
+    let l = DVec3::new(1.0, 1.0, 1.0).normalize();
+    let light = Light { intensity: Rgb::ONE, emitter: Emitter::Directional { direction: -l } };
+    for model in [SpecularModel::BlinnPhong, SpecularModel::Phong] {
+        // Where N = H (Blinn-Phong) or R = V (Phong) on the unit sphere seen along −z.
+        let spot = (l + DVec3::Z).normalize();
+        for alpha in [1e6, 1e7, 1e8] {
+            let m = Material { k_d: Rgb::splat(0.2), k_s: Rgb::ONE, alpha, ..Material::default() };
+            let mut s = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![light], 48);
+            s.model = model;
+            let width = 8.0 / alpha.sqrt(); // a few highlight widths
+            let eye = DVec3::new(spot.x, spot.y, 10.0);
+            s.camera = Camera::look_at(
+                eye,
+                DVec3::new(spot.x, spot.y, 0.0),
+                DVec3::Y,
+                Projection::Orthographic { view_height: width },
+            )
+            .unwrap();
+            let fast = render(&s).unwrap();
+            let exact = encode(&render_linear(&s, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+            let worst = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+            let lit = exact.data().chunks_exact(4).filter(|p| p[0] > 200).count();
+            assert!(lit > 50, "{model:?} α {alpha}: the highlight covers {lit} pixels");
+            assert!(worst <= 1, "{model:?} α {alpha}: {worst} levels from the f64 path");
+        }
+    }
+}

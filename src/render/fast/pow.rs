@@ -1,4 +1,4 @@
-//! x^α in f32 lanes for the specular factor and the spot falloff, by three methods whose
+//! cos^α in f32 lanes for the specular factor and the spot falloff, by three methods whose
 //! speed and error `phongfig bench` reports.
 
 use wide::bytemuck::cast;
@@ -15,23 +15,39 @@ pub enum PowMethod {
     Fast,
 }
 
-/// x^α for x ≥ 0 with 0^0 = 1, by the chosen method.
+/// x^α for a cosine x, with x ≤ 0 giving 0 (but 1 wherever α = 0: 0^0 = 1), where
+/// d = 1 − x is also given, computed on its own as ½|u − w|² of the two unit vectors. The
+/// specular and spot factors raise cosines just below 1 to large exponents, and an f32
+/// cosine of 1 − 10⁻⁹ rounds to 1 (or a hair above it), while d keeps its digits: below
+/// d = 1/64, log2 x is taken from d's series; above it, from x (which near 0 keeps digits
+/// that 1 − d would lose).
 #[must_use]
-pub(super) fn pow8(x: f32x8, alpha: f32, method: PowMethod) -> f32x8 {
+pub(super) fn pow_cos(x: f32x8, d: f32x8, alpha: f32, method: PowMethod) -> f32x8 {
     if alpha == 0.0 {
         return f32x8::ONE;
     }
+    let (x, d) = (x.max(f32x8::ZERO).min(f32x8::ONE), d.max(f32x8::ZERO));
     if alpha == 1.0 {
         return x;
     }
-    match method {
-        PowMethod::Libm => f32x8::new(x.to_array().map(|v| v.powf(alpha))),
+    let small = d.simd_lt(f32x8::splat(1.0 / 64.0));
+    let y = match method {
+        PowMethod::Libm => {
+            let (xs, ds) = (x.to_array(), d.to_array());
+            f32x8::new(std::array::from_fn(|i| {
+                if ds[i] < 1.0 / 64.0 { (alpha * (-ds[i]).ln_1p()).exp() } else { xs[i].powf(alpha) }
+            }))
+        }
         PowMethod::Simd => x.powf_simd(f32x8::splat(alpha)),
         PowMethod::Fast => {
-            let y = fast_exp2(fast_log2(x) * f32x8::splat(alpha));
-            x.simd_gt(f32x8::ZERO).select(y, f32x8::ZERO)
+            // −log2(1 − d) = (d + d²/2 + d³/3 + d⁴/4 + …)/ln 2; the rest is < d⁵/4 < 10⁻⁹·d here.
+            let series =
+                d * (f32x8::ONE + d * (f32x8::splat(0.5) + d * (f32x8::splat(1.0 / 3.0) + d * 0.25)));
+            let log2 = small.select(-series * std::f32::consts::LOG2_E, fast_log2(x));
+            fast_exp2(log2 * f32x8::splat(alpha))
         }
-    }
+    };
+    (x.simd_gt(f32x8::ZERO) | small).select(y, f32x8::ZERO)
 }
 
 /// log2 x for x > 0 (normal): exponent + 2/ln 2·atanh((m − 1)/(m + 1)) with m ∈ [√½, √2),
@@ -93,11 +109,35 @@ mod tests {
     }
 
     #[test]
+    fn a_cosine_just_below_1_keeps_its_digits_through_d() {
+        // (1 − d)^α against the f64 value exp(α·ln(1 − d)), where f32's 1 − d is 1.
+        for (d, alpha) in [(1e-9f32, 1e8f32), (3e-8, 1e7), (1e-6, 1e6), (0.01, 300.0), (0.3, 5.0), (0.9, 2.0)]
+        {
+            let want = (f64::from(alpha) * (-f64::from(d)).ln_1p()).exp();
+            for method in [PowMethod::Fast, PowMethod::Libm] {
+                let x = (1.0 - f64::from(d)) as f32;
+                let got = f64::from(pow_cos(f32x8::splat(x), f32x8::splat(d), alpha, method).to_array()[0]);
+                assert!(
+                    (got - want).abs() <= 1e-5 * want.max(1e-3),
+                    "{method:?} d {d} α {alpha}: {got} vs {want}"
+                );
+            }
+        }
+        let at = |x: f32, a: f32| {
+            pow_cos(f32x8::splat(x), f32x8::splat(1.0 - x), a, PowMethod::Fast).to_array()[0]
+        };
+        assert_eq!(at(1.0, 1e8), 1.0);
+        assert!(at(1.0 + 1e-7, 1e8) <= 1.0, "a cosine rounded above 1 is 1");
+        assert_eq!((at(0.0, 5.0), at(-0.5, 5.0), at(-0.5, 1.0)), (0.0, 0.0, 0.0));
+        assert_eq!(at(-0.5, 0.0), 1.0, "0^0 = 1");
+    }
+
+    #[test]
     fn pow_methods_agree_and_keep_zero_to_the_zero() {
         for method in [PowMethod::Libm, PowMethod::Simd, PowMethod::Fast] {
             let x = f32x8::new([0.0, 1e-20, 0.1, 0.5, 0.9, 0.999, 1.0, 0.3]);
             for alpha in [0.0f32, 1e-6, 0.5, 1.0, 7.0, 60.0, 1e4] {
-                let got = pow8(x, alpha, method).to_array();
+                let got = pow_cos(x, f32x8::ONE - x, alpha, method).to_array();
                 for (k, g) in got.iter().enumerate() {
                     let want = f64::from(x.to_array()[k]).powf(f64::from(alpha));
                     let tol = 1e-5 * want.max(1e-30) + 1e-30;

@@ -3,7 +3,7 @@
 #![allow(non_snake_case)] // N, L, V, R, H as in the lecture.
 
 use super::lanes::V3;
-use super::pow::{PowMethod, pow8};
+use super::pow::{PowMethod, pow_cos};
 use crate::lighting::{Emitter, Material, SpecularModel};
 use crate::scene::Scene;
 use glam::DVec3;
@@ -132,28 +132,32 @@ impl Shader {
             let u_minus_d = L.scale(f32x8::splat(-1.0)).sub(&V3::splat(spot.D));
             let omc = f32x8::splat(0.5) * u_minus_d.dot(&u_minus_d);
             let inside = omc.simd_lt(f32x8::splat(spot.one_minus_cos_outer));
-            let cos = (f32x8::ONE - omc).max(zero);
-            f = inside.select(f * pow8(cos, spot.focus, self.pow), zero);
+            f = inside.select(f * pow_cos(f32x8::ONE - omc, omc, spot.focus, self.pow), zero);
         }
         // A light exactly at the point contributes nothing.
         (L, d2.simd_gt(zero).select(f, zero))
     }
 
-    /// S for the scene's model: max(0, N·H)^α (0 where L + V = 0) or max(0, R·V)^α.
+    /// S for the scene's model: max(0, N·H)^α (0 where L + V = 0) or max(0, R·V)^α, with
+    /// d = 1 − cos computed as ½|N − H|² or ½|R − V|² ([`pow_cos`]): f32's rounding of the
+    /// unit vectors' lengths moves d by its square, not its size, so a highlight of
+    /// α = 10⁸ keeps its shape (and a cosine rounded above 1 counts as 1).
     fn specular(&self, N: &V3, L: &V3, V: &V3) -> f32x8 {
         let zero = f32x8::ZERO;
+        let half = f32x8::splat(0.5);
         match self.model {
             SpecularModel::BlinnPhong => {
                 let H = L.add(V);
                 let len2 = H.dot(&H);
-                let ndh = N.dot(&H) / len2.sqrt();
-                let s = pow8(ndh.max(zero), self.alpha, self.pow);
+                let H = H.scale(f32x8::ONE / len2.sqrt());
+                let N_H = N.sub(&H);
+                let s = pow_cos(N.dot(&H), half * N_H.dot(&N_H), self.alpha, self.pow);
                 len2.simd_gt(zero).select(s, zero)
             }
             SpecularModel::Phong => {
-                let ndl = N.dot(L);
-                let R = N.scale(f32x8::splat(2.0) * ndl).sub(L);
-                pow8(R.dot(V).max(zero), self.alpha, self.pow)
+                let R = N.scale(f32x8::splat(2.0) * N.dot(L)).sub(L);
+                let R_V = R.sub(V);
+                pow_cos(R.dot(V), half * R_V.dot(&R_V), self.alpha, self.pow)
             }
         }
     }
