@@ -20,7 +20,7 @@ fn shader(c: &mut Criterion) {
     group.sample_size(20);
     let scene = sphere_scene(1024).expect("shipped scene");
     group.bench_function("fast path (f32x8, fast pow, sRGB table)", |b| {
-        b.iter(|| render_rgba(black_box(&scene), FastOptions::default()));
+        b.iter(|| render_rgba(black_box(&scene), FastOptions::default()).expect("within the budget"));
     });
     let small = sphere_scene(256).expect("shipped scene");
     group.bench_function("f64 path, 256² (linear, before encoding)", |b| {
@@ -85,7 +85,9 @@ fn kinds(c: &mut Criterion) {
     group.sample_size(10);
     for (name, text) in KIND_SCENES {
         let scene = kind_scene(text, 512);
-        group.bench_function(*name, |b| b.iter(|| render_rgba(black_box(&scene), FastOptions::default())));
+        group.bench_function(*name, |b| {
+            b.iter(|| render_rgba(black_box(&scene), FastOptions::default()).expect("within the budget"));
+        });
     }
     group.finish();
 }

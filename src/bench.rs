@@ -299,7 +299,9 @@ pub fn run(options: &BenchOptions, mut progress: impl FnMut(&str)) -> Result<(Ve
         (PowMethod::Fast, EncodeMethod::Lut, "f32x8, fast pow, sRGB table (default)"),
     ] {
         let opts = FastOptions { pow, encode: encode_method };
-        let (t, bytes) = time(options.runs, || fast::render_rgba(&scene, opts));
+        let (t, bytes) = time(options.runs, || {
+            fast::render_rgba(&scene, opts).expect("the bench scene is within the budget")
+        });
         rows.push(Row {
             group: NUMERIC,
             variant: name.into(),
@@ -394,7 +396,7 @@ fn kind_rows(name: &str, text: &str, options: &BenchOptions) -> Result<Vec<Row>>
     converged.image.samples = (options.reference_samples / 2).max(2);
     let reference_bytes = f64_path(&converged);
     let exact = f64_path(&small);
-    let fast = fast::render_rgba(&small, FastOptions::default());
+    let fast = fast::render_rgba(&small, FastOptions::default())?;
     let (t_fast, _) = time(options.runs.min(3), || render(&timed).expect("bench scene"));
     let (t_f64, _) =
         time(options.runs.min(3), || render_layers_f64(&timed, &[Layer::Total]).expect("bench scene"));

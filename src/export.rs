@@ -17,7 +17,7 @@ use crate::color::encode_channel16;
 use crate::draw::{Canvas, Color, Pixmap, Rect};
 use crate::error::{Error, Result};
 use crate::output::{PngMeta, encode_pfm, encode_png_with, encode_png16};
-use crate::render::{Layer, render_layers, render_linear};
+use crate::render::{Layer, for_each_layer, render_linear};
 use crate::scene::Scene;
 use std::path::Path;
 
@@ -78,8 +78,8 @@ pub struct ExportOptions {
 /// Renders `layers` of `scene` and encodes each as `format`.
 ///
 /// # Errors
-/// As [`render_layers`] (or [`render_linear`] for `png16` and `pfm`, which do not take
-/// coverage antialiasing), and encoding errors.
+/// As [`crate::render::render_layers`] (or [`render_linear`] for `png16` and `pfm`, which
+/// do not take coverage antialiasing), and encoding errors.
 pub fn export(
     scene: &Scene,
     layers: &[Layer],
@@ -105,7 +105,16 @@ pub fn export(
                 })
                 .collect()
         }
-        _ => render_layers(scene, layers)?.iter().map(|p| encode_pixmap(p, format, &meta)).collect(),
+        _ => {
+            // Each layer encoded as soon as it is rendered: one image in memory at a time
+            // on the fast path.
+            let mut files = Vec::with_capacity(layers.len());
+            for_each_layer(scene, layers, |_, p| {
+                files.push(encode_pixmap(&p, format, &meta)?);
+                Ok(())
+            })?;
+            Ok(files)
+        }
     }
 }
 

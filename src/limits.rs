@@ -58,3 +58,157 @@ pub fn check_budget(width: u64, height: u64, samples: u64) -> Result<(), String>
         Ok(())
     }
 }
+
+/// Most work a render's samples may need before any march or polygon search, in units of
+/// about 2.4 ns of one core here (an analytic sphere tested, a quarter of a light shaded,
+/// at one sample): 5·10¹⁰, about a minute on 2 cores. Measured: the 1024² sphere scene at
+/// one sample is 5 units a sample, 6 ms.
+pub const MAX_WORK: u64 = 50_000_000_000;
+
+/// Most work a render's heightfield marches and polygon searches may do, counted as they
+/// run ([`work::Meter`]), in units of one term of h evaluated (a bump, a wave, a sample of a
+/// bicubic patch) or one polygon tested: 2·10⁹. A unit costs 6–50 ns of one core here
+/// (6 for heightmap cells, 15 for waves that cancel, seen grazing), so the budget is
+/// 6–50 s on 2 cores.
+pub const MAX_MARCH_WORK: u64 = 2_000_000_000;
+
+/// Work units of one sample before any march or polygon search ([`MAX_WORK`]): each
+/// object's fixed cost (an analytic sphere or a heightfield 1, a polygonal sphere
+/// [`POLYGON_WALK_COST`]), plus [`LIGHT_COST`] a light.
+pub const LIGHT_COST: u64 = 4;
+/// The fixed cost of a polygonal sphere per sample: its walk to the face.
+pub const POLYGON_WALK_COST: u64 = 16;
+
+/// Refuses a render whose work is known before it starts to be over [`MAX_WORK`]: samples
+/// × (the objects' fixed costs + [`LIGHT_COST`] × lights). What a march or a polygon search
+/// adds is counted while rendering ([`work::Meter`]).
+///
+/// # Errors
+/// Which product is too big, with the numbers.
+pub fn check_work(samples: u64, object_cost: u64, lights: u64) -> Result<(), String> {
+    let per_sample = object_cost.saturating_add(LIGHT_COST.saturating_mul(lights));
+    let work = samples.saturating_mul(per_sample);
+    if work > MAX_WORK {
+        return Err(format!(
+            "{samples} samples × ({object_cost} for the objects + {LIGHT_COST} × {lights} lights) = {work} work units is \
+             over the budget of {MAX_WORK:e} (about a minute on 2 cores): lower the image size or samples, or the \
+             number of objects or lights"
+        ));
+    }
+    Ok(())
+}
+
+/// The work of a render counted as it is done: heightfield marches and polygon searches
+/// charge what they evaluate, and a render stops once its budget is spent.
+pub mod work {
+    use std::cell::{Cell, RefCell};
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// The work units one render has used, shared by the threads rendering its rows.
+    #[derive(Debug)]
+    pub struct Meter {
+        used: AtomicU64,
+        budget: u64,
+    }
+
+    thread_local! {
+        /// The meter of the render this thread is working for, if any.
+        static CURRENT: RefCell<Option<Arc<Meter>>> = const { RefCell::new(None) };
+        /// Units charged on this thread and not yet added to the meter.
+        static PENDING: Cell<u64> = const { Cell::new(0) };
+    }
+
+    /// Units charged before they are added to the shared count (so atomics are rare).
+    const FLUSH: u64 = 1 << 16;
+
+    impl Meter {
+        /// A meter with `budget` units ([`super::MAX_MARCH_WORK`] for renders).
+        #[must_use]
+        pub fn new(budget: u64) -> Arc<Meter> {
+            Arc::new(Meter { used: AtomicU64::new(0), budget })
+        }
+
+        /// Runs `f` (one row of a render) with this meter charged on this thread.
+        pub fn run<R>(self: &Arc<Self>, f: impl FnOnce() -> R) -> R {
+            let previous = CURRENT.with(|c| c.replace(Some(Arc::clone(self))));
+            let out = f();
+            flush();
+            CURRENT.with(|c| *c.borrow_mut() = previous);
+            out
+        }
+
+        /// The units used so far.
+        #[must_use]
+        pub fn used(&self) -> u64 {
+            self.used.load(Ordering::Relaxed)
+        }
+
+        /// True once more than the budget is used.
+        #[must_use]
+        pub fn is_over(&self) -> bool {
+            self.used() > self.budget
+        }
+    }
+
+    fn flush() {
+        let n = PENDING.with(|p| p.replace(0));
+        if n > 0 {
+            CURRENT.with(|c| {
+                if let Some(m) = c.borrow().as_ref() {
+                    m.used.fetch_add(n, Ordering::Relaxed);
+                }
+            });
+        }
+    }
+
+    /// Charges `n` units to the render this thread works for (nothing outside a render).
+    pub fn charge(n: u64) {
+        let pending = PENDING.with(|p| {
+            let v = p.get() + n;
+            p.set(v);
+            v
+        });
+        if pending >= FLUSH {
+            flush();
+        }
+    }
+
+    /// True when the render this thread works for has spent its budget: its rows stop.
+    #[must_use]
+    pub fn over_budget() -> bool {
+        CURRENT.with(|c| c.borrow().as_ref().is_some_and(|m| m.is_over()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::work::{Meter, charge, over_budget};
+    use super::*;
+
+    #[test]
+    fn the_meter_counts_what_its_rows_charge_and_says_when_the_budget_is_spent() {
+        let meter = Meter::new(100);
+        meter.run(|| {
+            charge(60);
+            assert!(!over_budget(), "pending units are not counted before a flush");
+        });
+        assert_eq!(meter.used(), 60);
+        assert!(!meter.is_over());
+        meter.run(|| charge(41));
+        assert!(meter.is_over());
+        charge(1_000_000); // outside any render: counted nowhere
+        assert_eq!(meter.used(), 101);
+        meter.run(|| {
+            charge(1 << 20); // a flush inside the row
+            assert!(over_budget());
+        });
+    }
+
+    #[test]
+    fn the_static_work_names_its_product() {
+        assert!(check_work(1 << 20, 2, 1).is_ok());
+        let err = check_work(4_294_967_296, 32, 16).unwrap_err();
+        assert!(err.contains("4294967296 samples × (32 for the objects + 4 × 16 lights)"), "{err}");
+    }
+}

@@ -14,6 +14,7 @@ use crate::camera::sample_uv;
 use crate::color::{Encoding, encode_rgb};
 use crate::error::Result;
 use crate::lighting::{Lighting, Rgb, Term, Terms, shade};
+use crate::limits::{self, work::Meter};
 use crate::scene::{Antialias, Object, Scene, Shading};
 use crate::surface::{Hit, PolySphere, Ray, Surface};
 use rayon::prelude::*;
@@ -104,9 +105,34 @@ pub fn render_layers(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>> {
     let s = scene.image;
     if fast::supports(scene) {
         let fast = |layer| fast::render_rgba(&scene_for_layer(scene, layer), fast::FastOptions::default());
-        return Ok(layers.iter().map(|&layer| pixmap(fast(layer), s.width, s.height)).collect());
+        return layers.iter().map(|&layer| Ok(pixmap(fast(layer)?, s.width, s.height))).collect();
     }
     render_layers_f64(scene, layers)
+}
+
+/// [`render_layers`], each layer handed to `f` as soon as it exists and dropped after it, so
+/// that a caller encoding layer by layer keeps one image at a time: on the fast path each
+/// layer is its own render (4 bytes a pixel at a time); the f64 path renders all layers in
+/// one pass (4 bytes a pixel and layer).
+///
+/// # Errors
+/// As [`render_layers`], and whatever `f` returns.
+pub fn for_each_layer(
+    scene: &Scene,
+    layers: &[Layer],
+    mut f: impl FnMut(Layer, Pixmap) -> Result<()>,
+) -> Result<()> {
+    if fast::supports(scene) {
+        scene.validate()?;
+        for &layer in layers {
+            f(layer, render_layers(scene, &[layer])?.remove(0))?;
+        }
+        return Ok(());
+    }
+    for (&layer, image) in layers.iter().zip(render_layers_f64(scene, layers)?) {
+        f(layer, image)?;
+    }
+    Ok(())
 }
 
 /// [`render_layers`] on the f64 path whatever the scene: the fast path's reference, and
@@ -118,13 +144,16 @@ pub fn render_layers_f64(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>>
     check_f64(scene)?;
     let s = scene.image;
     let prepared = Prepared::new(scene);
+    let w = s.width as usize;
     let data = per_row(scene, layers.len(), 4, |j, out| {
         let row = prepared.row(j, layers);
-        for (px, c) in out.chunks_exact_mut(4).zip(&row) {
-            let [r, g, b] = encode_rgb(*c, s.encoding);
-            px.copy_from_slice(&[r, g, b, 255]);
+        for (l, dst) in out.iter_mut().enumerate() {
+            for (px, c) in dst.chunks_exact_mut(4).zip(&row[l * w..(l + 1) * w]) {
+                let [r, g, b] = encode_rgb(*c, s.encoding);
+                px.copy_from_slice(&[r, g, b, 255]);
+            }
         }
-    });
+    })?;
     Ok(data.into_iter().map(|d| pixmap(d, s.width, s.height)).collect())
 }
 
@@ -142,27 +171,51 @@ fn check_f64(scene: &Scene) -> Result<()> {
     Ok(())
 }
 
-/// Fills `layers` buffers of `width × height × unit` elements, rows in parallel: `fill(j,
-/// out)` writes row j of every layer into `out`, layer after layer. Rows are written in
-/// place, layer-interleaved, and only split into layers when there is more than one.
+/// Fills `layers` buffers of `width × height × unit` elements, rows in parallel:
+/// `fill(j, rows)` writes row j of layer l into `rows[l]`. Each layer is its own buffer from
+/// the start, so a render keeps exactly its output (no second copy to split). The rows
+/// charge a [`Meter`] of [`limits::MAX_MARCH_WORK`] units and stop once it is spent.
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] when the render used more than its work budget.
 fn per_row<T: Copy + Default + Send + Sync>(
     scene: &Scene,
     layers: usize,
     unit: usize,
-    fill: impl Fn(u32, &mut [T]) + Sync,
-) -> Vec<Vec<T>> {
+    fill: impl Fn(u32, &mut [&mut [T]]) + Sync,
+) -> Result<Vec<Vec<T>>> {
     let (w, h) = (scene.image.width as usize, scene.image.height as usize);
-    let row = w * unit;
-    let mut data = vec![T::default(); row * layers * h];
-    data.par_chunks_mut(row * layers).enumerate().for_each(|(j, out)| fill(j as u32, out));
-    if layers == 1 {
-        return vec![data];
+    let mut data: Vec<Vec<T>> = (0..layers).map(|_| vec![T::default(); w * unit * h]).collect();
+    let mut rows: Vec<Vec<&mut [T]>> = (0..h).map(|_| Vec::with_capacity(layers)).collect();
+    for layer in &mut data {
+        for (j, chunk) in layer.chunks_mut(w * unit).enumerate() {
+            rows[j].push(chunk);
+        }
     }
-    (0..layers)
-        .map(|l| {
-            data.chunks_exact(row * layers).flat_map(|r| r[l * row..(l + 1) * row].iter().copied()).collect()
-        })
-        .collect()
+    let meter = Meter::new(limits::MAX_MARCH_WORK);
+    rows.into_par_iter().enumerate().for_each(|(j, mut out)| {
+        if !meter.is_over() {
+            meter.run(|| fill(j as u32, &mut out));
+        }
+    });
+    over_budget_error(&meter)?;
+    Ok(data)
+}
+
+/// [`crate::Error::TooLarge`] when `meter` ran over.
+pub(crate) fn over_budget_error(meter: &Meter) -> Result<()> {
+    if !meter.is_over() {
+        return Ok(());
+    }
+    Err(crate::Error::TooLarge {
+        what: "render".into(),
+        reason: format!(
+            "its heightfield marches and polygon searches need more than {:e} evaluations \
+             (up to a minute on 2 cores; see Limits in the README): lower the image size or samples, \
+             give the heightfields fewer terms or look at them less grazingly",
+            limits::MAX_MARCH_WORK
+        ),
+    })
 }
 
 /// The scene with every material reduced to one term (or unchanged for the total).
@@ -189,7 +242,13 @@ fn pixmap(data: Vec<u8>, width: u32, height: u32) -> Pixmap {
 pub fn render_linear(scene: &Scene, layers: &[Layer]) -> Result<Vec<LinearImage>> {
     check_f64(scene)?;
     let prepared = Prepared::new(scene);
-    let data = per_row(scene, layers.len(), 1, |j, out| out.copy_from_slice(&prepared.row(j, layers)));
+    let w = scene.image.width as usize;
+    let data = per_row(scene, layers.len(), 1, |j, out| {
+        let row = prepared.row(j, layers);
+        for (l, dst) in out.iter_mut().enumerate() {
+            dst.copy_from_slice(&row[l * w..(l + 1) * w]);
+        }
+    })?;
     let (width, height) = (scene.image.width, scene.image.height);
     Ok(data.into_iter().map(|pixels| LinearImage { width, height, pixels }).collect())
 }
@@ -234,6 +293,9 @@ impl<'a> Prepared<'a> {
         let mut out = vec![Rgb::ZERO; w * layers.len()];
         let inv = 1.0 / f64::from(s.samples * s.samples);
         for i in 0..s.width {
+            if limits::work::over_budget() {
+                break;
+            }
             for l in 0..s.samples {
                 for k in 0..s.samples {
                     let (u, v) = sample_uv(i, j, k, l, s.samples, s.width, s.height);

@@ -79,7 +79,8 @@ impl Scene {
             light(&format!("light[{i}]"), l)?;
         }
         heightmap_total("heightfield", heightmap_pixels(&self.objects))?;
-        coverage(self)
+        coverage(self)?;
+        work(self)
     }
 }
 
@@ -310,6 +311,24 @@ pub fn image(s: &ImageSettings) -> Rule {
     count("image.samples", s.samples.into(), 1, limits::MAX_SAMPLES.into())?;
     limits::check_budget(s.width.into(), s.height.into(), s.samples.into())
         .map_err(|reason| Violation::new("image", reason))
+}
+
+/// The work a render of the scene is known to need before it starts within
+/// [`limits::MAX_WORK`] ([`limits::check_work`]).
+///
+/// # Errors
+/// A [`Violation`] at `image` naming the product that is too big.
+pub fn work(scene: &Scene) -> Rule {
+    let s = &scene.image;
+    let samples = u64::from(s.width) * u64::from(s.height) * u64::from(s.samples) * u64::from(s.samples);
+    let cost = |o: &Object| match &o.surface {
+        Surface::Sphere(_) => 1,
+        Surface::Polygonal(_) => limits::POLYGON_WALK_COST,
+        // A march's evaluations are counted as it runs (limits::MAX_MARCH_WORK).
+        Surface::Heightfield(_) => 1,
+    };
+    let objects: u64 = scene.objects.iter().map(cost).sum();
+    limits::check_work(samples, objects, scene.lights.len() as u64).map_err(|m| Violation::new("image", m))
 }
 
 /// Coverage antialiasing exists for analytic spheres seen orthographically at one sample

@@ -223,6 +223,7 @@ impl PolySphere {
         if let Some(hit) = self.walk(ray, self.cell_of(offset), false) {
             return Some(hit);
         }
+        crate::limits::work::charge(self.faces.len() as u64);
         let (t, f) = (0..self.faces.len())
             .filter_map(|f| self.plane_hit(f, ray, false).map(|t| (t, f)))
             .min_by(|a, b| a.0.total_cmp(&b.0))?;
@@ -283,7 +284,9 @@ impl PolySphere {
     /// last, and where.
     fn best_plane(&self, ray: &Ray, faces: impl FnOnce(&mut dyn FnMut(usize))) -> Option<(f64, usize)> {
         let mut best: Option<(f64, usize)> = None;
+        let mut visited = 0;
         faces(&mut |f| {
+            visited += 1;
             let face = &self.faces[f];
             let denom = face.normal.dot(ray.dir);
             if denom < 0.0 {
@@ -293,6 +296,7 @@ impl PolySphere {
                 }
             }
         });
+        crate::limits::work::charge(visited);
         best
     }
 
@@ -466,6 +470,17 @@ fn newell_normal(pts: &[DVec3]) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_search_through_faces_is_charged_to_the_render() {
+        // Each plane a search tests is a unit of the render's work (the walk is not).
+        let p = PolySphere::new(Sphere { center: DVec3::ZERO, radius: 1.0 }, 64, 32);
+        let meter = crate::limits::work::Meter::new(u64::MAX);
+        let ray = Ray { origin: DVec3::new(0.0, 0.0, 5.0), dir: -DVec3::Z };
+        let best = meter.run(|| p.best_plane(&ray, |visit| (0..p.faces.len()).for_each(visit)));
+        assert!(best.is_some());
+        assert_eq!(meter.used(), p.faces.len() as u64);
+    }
     use crate::testutil::assert_close;
 
     fn unit(segments: usize, rings: usize) -> PolySphere {

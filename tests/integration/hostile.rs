@@ -242,3 +242,61 @@ fn a_side_chunk_bomb_in_a_heightmap_is_not_inflated() {
         .unwrap();
     assert!(o.status.success(), "{:?}: {}", o.status, stderr(&o));
 }
+
+/// Waves that cancel each other (pairs of opposite phase), seen edge-on: every ray marches
+/// its full length without a hit, 256 terms an evaluation.
+fn cancelling_waves(side: u32) -> String {
+    let waves: Vec<String> = (0..128)
+        .flat_map(|i| {
+            let wl = 0.05 + 0.001 * f64::from(i);
+            [0, 180].map(|p| {
+                format!("{{ amplitude = 0.01, wavelength = {wl}, direction = [1, 0], phase_deg = {p} }}")
+            })
+        })
+        .collect();
+    format!(
+        "[image]\nwidth = {side}\nheight = {side}\n[camera]\nprojection = \"perspective\"\neye = [-3, 0, 0.5]\n\
+         target = [3, 0, 0.5]\nup = [0, 0, 1]\n[[heightfield]]\nkind = \"waves\"\nwaves = [{}]\n\
+         [[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\n",
+        waves.join(", ")
+    )
+}
+
+#[test]
+fn a_march_that_never_ends_stops_at_the_work_budget() {
+    // Found by review: 5.4 KB of such waves at 512² took 1.8 CPU-hours. The march's
+    // evaluations are counted as it runs and the render stops past the budget.
+    let dir = Scratch::new("march-budget");
+    let scene = dir.write("w.toml", &cancelling_waves(192));
+    let (o, took) = timed(&["render", scene.to_str().unwrap(), "-o", dir.path("w.png").to_str().unwrap()]);
+    assert!(!o.status.success(), "rendered in {took:?}");
+    assert!(stderr(&o).contains("need more than 2e9 evaluations"), "{}", stderr(&o));
+    assert!(took < Duration::from_secs(120), "stopped only after {took:?}");
+    assert!(!dir.path("w.png").exists());
+    // The same scene small enough is rendered.
+    let small = dir.write("s.toml", &cancelling_waves(32));
+    let o = phongfig(&["render", small.to_str().unwrap(), "-o", dir.path("s.png").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn too_many_spheres_and_lights_at_the_sample_budget_are_refused_before_any_work() {
+    // Found by review: 32 nested spheres × 16 spots at the sample budget, 2.5 CPU-hours.
+    let dir = Scratch::new("static-budget");
+    let spheres: String =
+        (0..32).map(|i| format!("[[sphere]]\nradius = {}\n", 1.0 + f64::from(i) * 0.01)).collect();
+    let spots: String = (0..16)
+        .map(|i| {
+            format!(
+                "[[light]]\ntype = \"spot\"\nposition = [{}, 0, 5]\ndirection = [0, 0, -1]\n",
+                f64::from(i) * 0.1
+            )
+        })
+        .collect();
+    let scene =
+        dir.write("n.toml", &format!("[image]\nwidth = 4096\nheight = 4096\nsamples = 16\n{spheres}{spots}"));
+    let (o, took) = timed(&["render", scene.to_str().unwrap(), "-o", dir.path("n.png").to_str().unwrap()]);
+    let err = stderr(&o);
+    assert!(!o.status.success() && err.contains("samples × (32 for the objects + 4 × 16 lights)"), "{err}");
+    assert!(took < Duration::from_secs(3));
+}

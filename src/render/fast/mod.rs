@@ -27,6 +27,7 @@ use super::coverage::{EdgeSphere, edge_pixel};
 use crate::camera::{Camera, Projection};
 use crate::color::{Encoding, encode_channel, srgb_lut};
 use crate::lighting::Material;
+use crate::limits::work::Meter;
 use crate::scene::{Antialias, Scene};
 use crate::surface::{Hit, Ray, Surface};
 use glam::DVec3;
@@ -86,15 +87,25 @@ pub fn spheres_only(scene: &Scene) -> bool {
 /// about 10⁻⁴ of a unit there, which a light that close to the surface would show.
 const HEIGHTFIELD_EXTENT: std::ops::RangeInclusive<f64> = 1e-12..=1e4;
 
-/// Renders a scene into RGBA8 bytes (opaque, row-major).
-/// Precondition: [`supports`] is true and the scene passed [`Scene::validate`].
-#[must_use]
-pub fn render_rgba(scene: &Scene, options: FastOptions) -> Vec<u8> {
+/// Renders a scene into RGBA8 bytes (opaque, row-major), its rows charging a work
+/// [`Meter`] of [`crate::limits::MAX_MARCH_WORK`] units (the f64 marches and polygon searches
+/// of traced objects do). Precondition: [`supports`] is true and the scene passed
+/// [`Scene::validate`].
+///
+/// # Errors
+/// [`crate::Error::TooLarge`] when the render used more than its work budget.
+pub fn render_rgba(scene: &Scene, options: FastOptions) -> crate::Result<Vec<u8>> {
     let plan = Plan::new(scene, options);
     let w = scene.image.width as usize;
     let mut data = vec![0u8; w * scene.image.height as usize * 4];
-    data.par_chunks_mut(w * 4).enumerate().for_each(|(j, out)| plan.row(j as u32, out));
-    data
+    let meter = Meter::new(crate::limits::MAX_MARCH_WORK);
+    data.par_chunks_mut(w * 4).enumerate().for_each(|(j, out)| {
+        if !meter.is_over() {
+            meter.run(|| plan.row(j as u32, out));
+        }
+    });
+    super::over_budget_error(&meter)?;
+    Ok(data)
 }
 
 /// Everything per image: the frame, the objects, options.
@@ -202,6 +213,9 @@ impl<'a> Plan<'a> {
         let (lo, hi) = self.span(x0, y);
         let mut i = lo;
         while i < hi {
+            if !self.traced.is_empty() && crate::limits::work::over_budget() {
+                break;
+            }
             let lanes = (hi - i).min(8);
             let x_first = x0 + i as f64 * self.step[0];
             let mut block = self.block(x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));

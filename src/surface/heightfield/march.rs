@@ -30,6 +30,7 @@ impl Heightfield {
 
     /// f(t) = z(t) − h(x(t), y(t)).
     pub(super) fn f(&self, ray: &Ray, t: f64) -> f64 {
+        crate::limits::work::charge(self.terms());
         let p = ray.at(t);
         p.z - self.base - self.height_only(p.truncate())
     }
@@ -60,6 +61,7 @@ impl Heightfield {
 
     /// f(t) and f′(t) = d_z − ∇h·d_xy.
     fn f_and_derivative(&self, ray: &Ray, t: f64) -> (f64, f64) {
+        crate::limits::work::charge(self.terms());
         let p = ray.at(t);
         let (h, g) = self.height_and_gradient(p.truncate());
         (p.z - self.base - h, ray.dir.z - g.dot(ray.dir.truncate()))

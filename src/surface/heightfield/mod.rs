@@ -303,6 +303,18 @@ impl Heightfield {
         Some(Hit { t, point, normal, patch: None })
     }
 
+    /// What one evaluation of h costs, in work units ([`crate::limits::work`]): its terms
+    /// (bumps, waves, or the 16 samples of a bicubic patch); 1 for a plane.
+    #[must_use]
+    pub fn terms(&self) -> u64 {
+        match &self.kind {
+            HeightKind::Plane => 1,
+            HeightKind::Bumps(b) => b.len() as u64,
+            HeightKind::Waves(w) => w.len() as u64,
+            HeightKind::Image(_) => 16,
+        }
+    }
+
     /// h − base at p, without the gradient (what the march evaluates).
     #[must_use]
     fn height_only(&self, p: DVec2) -> f64 {
