@@ -26,6 +26,26 @@
 //! - Lighting is one-sided: a surface seen from behind (a heightfield from below, a sphere
 //!   from inside) is shaded with its outward normal, as OpenGL does with two-sided lighting
 //!   off; there are no shadows, as in the lecture's model.
+//!
+//! # The two copies of the model
+//!
+//! This module is the model in f64; the fast path (`render/fast/shader.rs` and
+//! `render/fast/pow.rs`) is the same model in f32 lanes. Whoever changes a rule changes it
+//! in both places; `render::tests::every_rule_of_the_model_agrees_on_both_paths` checks
+//! each row below on a scene where it decides the pixels, within one 8-bit level.
+//!
+//! | rule | here | in f32 lanes |
+//! |---|---|---|
+//! | I = k_e + k_a·I_a + Σ_j f_j·I_j·[k_d·max(0, N·L) + k_s·S] | [`shade`] | `Shader::shade` (k_e + k_a·I_a folded into `base` by `Shader::new`) |
+//! | no diffuse or specular work where k_d = k_s = 0; no specular where k_s = 0 | [`shade`] | `Shader::shade` |
+//! | a light adds nothing where N·L ≤ 0 (specular included) | [`shade`] | `Shader::shade` (the `lit` mask) |
+//! | directional light: L = −direction, f = 1 | [`Light::incidence`] | `shader::source` (`SourceF::Directional`) |
+//! | f_att = 1/(a0 + a1·d + a2·d²), 1/a0 where a1 = a2 = 0 | [`Attenuation::factor`], `attenuation_at` | `Shader::arrival` (`AttenF`) |
+//! | a light exactly at the point adds nothing | `towards` | `Shader::arrival` (d² > 0) |
+//! | spot cutoff: ½\|u − D\|² < 2·sin²(θ_outer/2) | [`SpotCone::one_minus_cos`], [`SpotCone::falloff`] | `Shader::arrival` |
+//! | spot falloff max(0, cos θ)^α, 0^0 = 1 | [`SpotCone::falloff`], [`pow`] | `pow_cos` |
+//! | Phong: S = max(0, R·V)^α, R = 2(N·L)N − L | [`specular_factor`], [`reflect`] | `Shader::specular`, `pow_cos` with d = ½\|R − V\|² |
+//! | Blinn-Phong: S = max(0, N·H)^α, 0 where L + V = 0 | [`specular_factor`], [`halfway`] | `Shader::specular`, `pow_cos` with d = ½\|N − H\|² |
 #![allow(non_snake_case)] // N, L, V, R, H are the lecture's names.
 
 use glam::DVec3;

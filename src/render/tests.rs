@@ -488,3 +488,92 @@ fn very_sharp_highlights_zoomed_in_stay_within_a_level_of_the_f64_path() {
         }
     }
 }
+
+#[test]
+fn every_rule_of_the_model_agrees_on_both_paths() {
+    // One scene per row of the table in `lighting`'s docs, where that rule decides the
+    // pixels; the f32 lanes within one level of the f64 path on each.
+    let plastic = Material {
+        k_a: Rgb::splat(0.2),
+        k_d: Rgb::new(0.7, 0.3, 0.2),
+        k_s: Rgb::splat(0.8),
+        alpha: 40.0,
+        ..Material::default()
+    };
+    let point = |position: DVec3, attenuation: Attenuation| Light {
+        intensity: Rgb::splat(1.5),
+        emitter: Emitter::Point { position, attenuation },
+    };
+    let spot = |focus: f64, outer_deg: f64| Light {
+        intensity: Rgb::splat(2.0),
+        emitter: Emitter::Spot {
+            position: DVec3::new(0.0, 0.0, 3.0),
+            attenuation: Attenuation::default(),
+            cone: SpotCone::new(-DVec3::Z, focus, outer_deg.to_radians()).unwrap(),
+        },
+    };
+    let side = Light {
+        intensity: Rgb::ONE,
+        emitter: Emitter::Directional { direction: DVec3::new(-1.0, -0.3, -0.2).normalize() },
+    };
+    let cases: Vec<(&str, Material, Vec<Light>, SpecularModel)> = vec![
+        (
+            "I = k_e + k_a·I_a + the lights' sum",
+            Material { k_e: Rgb::new(0.1, 0.0, 0.05), ..plastic },
+            vec![head_on_light()],
+            SpecularModel::BlinnPhong,
+        ),
+        (
+            "no diffuse or specular where k_d = k_s = 0",
+            Material { k_d: Rgb::ZERO, k_s: Rgb::ZERO, ..plastic },
+            vec![head_on_light()],
+            SpecularModel::Phong,
+        ),
+        ("nothing where N·L ≤ 0", plastic, vec![side], SpecularModel::Phong),
+        ("directional L = −direction", plastic, vec![side, head_on_light()], SpecularModel::BlinnPhong),
+        (
+            "f_att quadratic and constant",
+            plastic,
+            vec![
+                point(DVec3::new(1.0, 1.0, 2.0), Attenuation { a0: 0.5, a1: 0.3, a2: 0.2 }),
+                point(DVec3::new(-2.0, 0.0, 1.0), Attenuation { a0: 2.0, a1: 0.0, a2: 0.0 }),
+            ],
+            SpecularModel::Phong,
+        ),
+        (
+            "a light at the shaded point adds nothing",
+            plastic,
+            vec![point(DVec3::new(0.0, 0.0, 1.0), Attenuation::default())],
+            SpecularModel::BlinnPhong,
+        ),
+        ("spot cutoff", plastic, vec![spot(1.0, 12.0)], SpecularModel::BlinnPhong),
+        (
+            "spot falloff, 0^0 = 1 and a sharp one",
+            plastic,
+            vec![spot(0.0, 30.0), spot(300.0, 60.0)],
+            SpecularModel::Phong,
+        ),
+        (
+            "Phong S",
+            Material { alpha: 200.0, ..plastic },
+            vec![side, point(DVec3::new(0.5, 1.0, 3.0), Attenuation::default())],
+            SpecularModel::Phong,
+        ),
+        (
+            "Blinn-Phong S",
+            Material { alpha: 0.0, ..plastic },
+            vec![point(DVec3::new(0.0, -3.0, -0.5), Attenuation::default()), head_on_light()],
+            SpecularModel::BlinnPhong,
+        ),
+    ];
+    for (rule, material, lights, model) in cases {
+        let mut s = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, material)], lights, 64);
+        s.model = model;
+        s.ambient = Rgb::splat(0.3);
+        let fast = render(&s).unwrap();
+        let exact = encode(&render_linear(&s, &[Layer::Total]).unwrap()[0], Encoding::Srgb);
+        let worst = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+        assert!(worst <= 1, "{rule}: {worst} levels apart");
+        assert!(fast.data().chunks_exact(4).any(|p| p[0] > 10), "{rule}: the image is black");
+    }
+}
