@@ -123,7 +123,7 @@ pub fn render_panel(scene: &Scene, layer: Layer) -> Result<crate::draw::Pixmap> 
 /// Renders `scene` at the device size of `rect` with n × n samples and draws it there.
 ///
 /// # Errors
-/// As [`render`].
+/// As [`crate::render::render`].
 pub fn draw_render(
     canvas: &mut Canvas,
     scene: &Scene,
@@ -140,7 +140,7 @@ pub fn draw_render(
 /// them; all through [`render_layers`], the same shader as `phongfig render --terms`.
 ///
 /// # Errors
-/// As [`render`].
+/// As [`crate::render::render`].
 pub fn draw_layers(
     canvas: &mut Canvas,
     scene: &Scene,
