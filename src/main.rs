@@ -8,7 +8,7 @@ use phongfig::draw::markup::plain_text;
 use phongfig::export::{self, ImageFormat};
 use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
-use phongfig::render::layer_plan;
+use phongfig::render::{self, fast, layer_plan};
 use phongfig::scene::{LoadOptions, Override};
 use phongfig::{Error, Scene, bench, limits, metrics, output};
 use std::io::Write;
@@ -21,6 +21,68 @@ use std::sync::atomic::{AtomicBool, Ordering};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Print nothing but errors: no progress bar, no list of written files.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Also say what each step did: which renderer path a scene took, how long rendering,
+    /// encoding and writing took.
+    #[arg(short, long, global = true)]
+    verbose: bool,
+}
+
+/// How much the CLI says besides its results and errors.
+static VERBOSITY: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(1);
+
+fn quiet() -> bool {
+    VERBOSITY.load(Ordering::Relaxed) == 0
+}
+
+fn verbose() -> bool {
+    VERBOSITY.load(Ordering::Relaxed) == 2
+}
+
+/// A progress bar with ETA on standard error for the renders of `work` when it takes more
+/// than a second: drawn only when standard error is a terminal, and never with --quiet.
+fn with_progress<T>(what: &str, work: impl FnOnce() -> T) -> T {
+    use std::sync::atomic::AtomicBool;
+    if quiet() {
+        return work();
+    }
+    let done = std::sync::Arc::new(AtomicBool::new(false));
+    let watcher = {
+        let (done, what) = (std::sync::Arc::clone(&done), what.to_owned());
+        std::thread::spawn(move || {
+            let start = std::time::Instant::now();
+            let (done0, total0) = render::progress::rows();
+            let mut bar: Option<indicatif::ProgressBar> = None;
+            while !done.load(Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+                let (d, t) = render::progress::rows();
+                if bar.is_none() && start.elapsed().as_secs_f64() > 1.0 && t > total0 {
+                    let b = indicatif::ProgressBar::new(t - total0);
+                    let style =
+                        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% (ETA {eta})")
+                            .map(|s| s.progress_chars("=> "));
+                    if let Ok(s) = style {
+                        b.set_style(s);
+                    }
+                    b.set_message(what.clone());
+                    bar = Some(b);
+                }
+                if let Some(b) = &bar {
+                    b.set_length(t - total0);
+                    b.set_position(d - done0);
+                }
+            }
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+        })
+    };
+    let out = work();
+    done.store(true, Ordering::Relaxed);
+    let _ = watcher.join();
+    out
 }
 
 #[derive(Subcommand)]
@@ -324,6 +386,16 @@ macro_rules! errln {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    VERBOSITY.store(
+        if cli.quiet {
+            0
+        } else if cli.verbose {
+            2
+        } else {
+            1
+        },
+        Ordering::Relaxed,
+    );
     // On SIGINT or SIGTERM, undo what is not written yet and exit as a shell expects.
     let _ = ctrlc::set_handler(|| {
         output::clean_up_after_signal();
@@ -542,7 +614,18 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
         output::check_targets(&paths)?;
         output::check_not_inputs(&paths, &inputs)?;
     }
-    let encoded = export::export(&scene, &layers, format, &export::ExportOptions { dpi: args.dpi })?;
+    if verbose() {
+        let path = if fast::supports(&scene) { "the fast path (f32 lanes)" } else { "the f64 path" };
+        let (w, h, n) = (scene.image.width, scene.image.height, scene.image.samples);
+        errln!("render: {w}×{h} pixels, {n}×{n} samples, {} layer(s), on {path}", layers.len());
+    }
+    let start = std::time::Instant::now();
+    let encoded = with_progress("rendering", || {
+        export::export(&scene, &layers, format, &export::ExportOptions { dpi: args.dpi })
+    })?;
+    if verbose() {
+        errln!("render: rendered and encoded in {:.3} s", start.elapsed().as_secs_f64());
+    }
     if to_stdout {
         let mut out = std::io::stdout().lock();
         return match out.write_all(&encoded[0]).and_then(|()| out.flush()) {
@@ -553,7 +636,12 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
             _ => Ok(()),
         };
     }
-    output::write_atomically(&paths.into_iter().zip(encoded).collect::<Vec<_>>())
+    let start = std::time::Instant::now();
+    output::write_atomically(&paths.into_iter().zip(encoded).collect::<Vec<_>>())?;
+    if verbose() {
+        errln!("render: written in {:.3} s", start.elapsed().as_secs_f64());
+    }
+    Ok(())
 }
 
 fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
@@ -605,12 +693,14 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
             output::check_targets(&paths)?;
             let options =
                 figures::Options { scale: args.scale, caption: args.caption, ..figures::Options::default() };
-            figures::build(&jobs, &formats, &options, args.raster_scale)?
+            with_progress("figures", || figures::build(&jobs, &formats, &options, args.raster_scale))?
         }
     };
     output::write_atomically(&files)?;
-    for (path, _) in &files {
-        outln!("{}", path.display());
+    if !quiet() {
+        for (path, _) in &files {
+            outln!("{}", path.display());
+        }
     }
     if args.stats {
         let peak =
@@ -665,7 +755,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let machine = bench::machine();
     // Figures first, while the process holds little else, so the peak memory is theirs.
     let timing = if args.figure_runs > 0 { Some(figures::time_builds(args.figure_runs)?) } else { None };
-    let (rows, self_error) = bench::run(&options, |what| errln!("bench: {what}"))?;
+    let (rows, self_error) = bench::run(&options, |what| {
+        if !quiet() {
+            errln!("bench: {what}");
+        }
+    })?;
     outln!(
         "Machine: {machine}. Sphere scene {0}×{0}, reference {1}×{1} samples per pixel with exact silhouette coverage.",
         options.size,

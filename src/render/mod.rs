@@ -193,10 +193,12 @@ fn per_row<T: Copy + Default + Send + Sync>(
         }
     }
     let meter = Meter::new(limits::MAX_MARCH_WORK);
+    progress::start(h as u64);
     rows.into_par_iter().enumerate().for_each(|(j, mut out)| {
         if !meter.is_over() {
             meter.run(|| fill(j as u32, &mut out));
         }
+        progress::row_done();
     });
     over_budget_error(&meter)?;
     Ok(data)
@@ -374,6 +376,30 @@ pub(crate) fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) 
 
 pub mod coverage;
 pub mod fast;
+
+/// How far the renders under way in this process are, for a progress display: rows done
+/// and rows in all (each render adds its rows when it starts, so the total grows while
+/// several renders start one after another).
+pub mod progress {
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    static DONE: AtomicU64 = AtomicU64::new(0);
+    static TOTAL: AtomicU64 = AtomicU64::new(0);
+
+    /// (rows done, rows in all) of every render this process has started.
+    #[must_use]
+    pub fn rows() -> (u64, u64) {
+        (DONE.load(Ordering::Relaxed), TOTAL.load(Ordering::Relaxed))
+    }
+
+    pub(crate) fn start(rows: u64) {
+        TOTAL.fetch_add(rows, Ordering::Relaxed);
+    }
+
+    pub(crate) fn row_done() {
+        DONE.fetch_add(1, Ordering::Relaxed);
+    }
+}
 
 #[cfg(test)]
 mod tests;

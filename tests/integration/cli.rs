@@ -395,3 +395,34 @@ fn set_overrides_any_key_and_is_checked_like_the_file() {
         }
     }
 }
+
+#[test]
+fn quiet_prints_nothing_verbose_says_the_path_and_no_bar_is_drawn_off_a_terminal() {
+    let dir = Scratch::new("verbosity");
+    let out = dir.0.to_str().unwrap();
+    let o = phongfig(&["-q", "figures", "--only", "4", "--out", out]);
+    assert!(o.status.success() && o.stdout.is_empty() && o.stderr.is_empty(), "{}", stderr(&o));
+    let png = dir.path("w.png");
+    // Over a second of work: a terminal would get a progress bar, a pipe gets nothing.
+    let o = phongfig(&[
+        "render",
+        "scenes/waves.toml",
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "1024",
+        "--height",
+        "1024",
+        "--samples",
+        "4",
+    ]);
+    assert!(o.status.success() && o.stderr.is_empty(), "{}", stderr(&o));
+    let o = phongfig(&["render", "scenes/sphere.toml", "-o", png.to_str().unwrap(), "--verbose"]);
+    let err = stderr(&o);
+    assert!(
+        o.status.success() && err.contains("on the fast path") && err.contains("rendered and encoded in"),
+        "{err}"
+    );
+    let o = phongfig(&["render", "scenes/sphere.toml", "-o", png.to_str().unwrap(), "-q", "-v"]);
+    assert!(!o.status.success(), "--quiet and --verbose conflict");
+}

@@ -99,10 +99,12 @@ pub fn render_rgba(scene: &Scene, options: FastOptions) -> crate::Result<Vec<u8>
     let w = scene.image.width as usize;
     let mut data = vec![0u8; w * scene.image.height as usize * 4];
     let meter = Meter::new(crate::limits::MAX_MARCH_WORK);
+    super::progress::start(u64::from(scene.image.height));
     data.par_chunks_mut(w * 4).enumerate().for_each(|(j, out)| {
         if !meter.is_over() {
             meter.run(|| plan.row(j as u32, out));
         }
+        super::progress::row_done();
     });
     super::over_budget_error(&meter)?;
     Ok(data)
