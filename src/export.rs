@@ -86,6 +86,12 @@ pub fn export(
     format: ImageFormat,
     options: &ExportOptions,
 ) -> Result<Vec<Vec<u8>>> {
+    if scene.image.transparent && matches!(format, ImageFormat::Png16 | ImageFormat::Pfm) {
+        return Err(Error::Usage(
+            "background = \"none\" (transparent) is written as png, svg or pdf; png16 and pfm are opaque"
+                .into(),
+        ));
+    }
     let meta = PngMeta { encoding: scene.image.encoding, dpi: options.dpi };
     let (w, h) = (scene.image.width, scene.image.height);
     match format {
@@ -127,7 +133,7 @@ fn encode_pixmap(pixmap: &Pixmap, format: ImageFormat, meta: &PngMeta) -> Result
     let (w, h) = (pixmap.width() as f32 / scale, pixmap.height() as f32 / scale);
     let too_large =
         || Error::TooLarge { what: "page".into(), reason: format!("{w}×{h} units at scale {scale}") };
-    let mut canvas = Canvas::new(w, h, scale, Color::BLACK).ok_or_else(too_large)?;
+    let mut canvas = Canvas::new(w, h, scale, Color::TRANSPARENT).ok_or_else(too_large)?;
     canvas.group("panel", |c| c.draw_image(pixmap, Rect::from_xywh(0.0, 0.0, w, h)));
     match format {
         ImageFormat::Svg => Ok(canvas.to_svg(None)?.into_bytes()),

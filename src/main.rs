@@ -273,6 +273,10 @@ struct FiguresArgs {
     /// Add the lecture's caption below each figure.
     #[arg(long)]
     caption: bool,
+    /// A transparent page instead of white paper, for figures placed on slides (the
+    /// rendered panels keep their own backgrounds).
+    #[arg(long)]
+    transparent: bool,
     /// List the formats and the figures (id, number, caption in --lang, what cannot be
     /// computed) and exit.
     #[arg(long)]
@@ -455,7 +459,7 @@ impl FigureFromScene {
     fn options(&self, format: Format) -> figures::Options {
         let lang = if self.lang == OneLang::Ru { Lang::Ru } else { Lang::En };
         let scale = if format == Format::Png { self.scale } else { self.raster_scale };
-        figures::Options { lang, scale, caption: false }
+        figures::Options { lang, scale, caption: false, transparent: false }
     }
 }
 
@@ -691,8 +695,12 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
             }
             let paths: Vec<PathBuf> = jobs.iter().flat_map(|j| formats.iter().map(|f| j.path(*f))).collect();
             output::check_targets(&paths)?;
-            let options =
-                figures::Options { scale: args.scale, caption: args.caption, ..figures::Options::default() };
+            let options = figures::Options {
+                scale: args.scale,
+                caption: args.caption,
+                transparent: args.transparent,
+                ..figures::Options::default()
+            };
             with_progress("figures", || figures::build(&jobs, &formats, &options, args.raster_scale))?
         }
     };

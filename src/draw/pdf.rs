@@ -79,7 +79,9 @@ impl PdfDocument {
         let mut surface = page.surface();
         surface.push_transform(&KTransform::from_scale(POINTS_PER_UNIT, POINTS_PER_UNIT));
         let mut painter = Painter { surface: &mut surface, fonts: &mut fonts, clips: Vec::new() };
-        painter.fill_path(&background(canvas), canvas.background());
+        if canvas.background().alpha() > 0.0 {
+            painter.fill_path(&background(canvas), canvas.background());
+        }
         let drawn = canvas.items().iter().try_for_each(|item| painter.item(item));
         painter.close_clips();
         surface.pop();

@@ -40,7 +40,9 @@ pub fn to_svg(canvas: &Canvas, title: Option<&str>) -> Result<String> {
     if let Some(t) = title {
         let _ = writeln!(w.out, "<title>{}</title>", escape(t));
     }
-    let _ = writeln!(w.out, "<rect width=\"{width}\" height=\"{height}\"{}/>", fill(canvas.background()));
+    if canvas.background().alpha() > 0.0 {
+        let _ = writeln!(w.out, "<rect width=\"{width}\" height=\"{height}\"{}/>", fill(canvas.background()));
+    }
     for item in canvas.items() {
         w.item(item)?;
     }

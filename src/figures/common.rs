@@ -59,7 +59,8 @@ pub fn operator_style() -> TextStyle {
 /// # Errors
 /// [`Error::TooLarge`] when the scale makes it too large to allocate.
 pub fn canvas(width: f32, height: f32, options: &Options) -> Result<Canvas> {
-    Canvas::new(width, height, options.scale, PAPER).ok_or_else(|| too_large(width, height, options.scale))
+    let paper = if options.transparent { Color::TRANSPARENT } else { PAPER };
+    Canvas::new(width, height, options.scale, paper).ok_or_else(|| too_large(width, height, options.scale))
 }
 
 fn too_large(width: f32, height: f32, scale: f32) -> Error {

@@ -188,7 +188,7 @@ pub fn encode_canvas(canvas: &Canvas, format: Format, title: Option<&str>) -> Re
 /// # Errors
 /// As [`build`].
 pub fn sheet(figures: &[&'static Figure], lang: Lang, raster_scale: f32) -> Result<Vec<u8>> {
-    let options = Options { lang, scale: raster_scale, caption: true };
+    let options = Options { lang, scale: raster_scale, caption: true, transparent: false };
     let pages: Vec<Canvas> = figures.par_iter().map(|f| f.draw(&options)).collect::<Result<_>>()?;
     let heading = match lang {
         Lang::En => "The figures of the lecture on the Phong and Blinn-Phong lighting models",

@@ -86,12 +86,15 @@ pub struct Options {
     pub scale: f32,
     /// Add the lecture's caption ("Figure N. …") in a strip below the figure.
     pub caption: bool,
+    /// A transparent page instead of white paper (for slides; the rendered panels keep
+    /// their own backgrounds).
+    pub transparent: bool,
 }
 
 impl Default for Options {
-    /// English, scale 1, no caption.
+    /// English, scale 1, no caption, white paper.
     fn default() -> Self {
-        Options { lang: Lang::En, scale: 1.0, caption: false }
+        Options { lang: Lang::En, scale: 1.0, caption: false, transparent: false }
     }
 }
 

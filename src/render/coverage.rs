@@ -58,12 +58,25 @@ fn corner_area(x: f64, y: f64, r: f64) -> f64 {
 /// An edge pixel composited from each sphere's exact coverage and its
 /// shading averaged over the 4 × 4 sub-samples inside its disc, in f64.
 pub(crate) fn edge_pixel(scene: &Scene, step: [f64; 2], spheres: &[EdgeSphere], i: u32, j: u32) -> DVec3 {
+    let (colour, left) = edge_pixel_over(scene, step, spheres, i, j);
+    colour + left * scene.background
+}
+
+/// [`edge_pixel`] before the background: the spheres' colour, weighted by their coverage
+/// (premultiplied), and the share of the pixel they leave uncovered.
+pub(crate) fn edge_pixel_over(
+    scene: &Scene,
+    step: [f64; 2],
+    spheres: &[EdgeSphere],
+    i: u32,
+    j: u32,
+) -> (DVec3, f64) {
     let (sx, sy) = (step[0], step[1]);
     let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
     // Pixel rectangle on the image plane (y up).
     let x0 = (f64::from(i) - 0.5 * w) * sx;
     let y1 = (0.5 * h - f64::from(j)) * sy;
-    let lighting = Lighting { I_a: scene.ambient, lights: &scene.lights, model: scene.model };
+    let lighting = scene.lighting();
     let mut layers: Vec<(f64, f64, DVec3)> = Vec::new();
     for s in spheres {
         let (cx, cy, r) = (s.c.x / sx, s.c.y / sy, s.radius / sx);
@@ -99,7 +112,7 @@ pub(crate) fn edge_pixel(scene: &Scene, step: [f64; 2], spheres: &[EdgeSphere], 
         colour += left * cov * c;
         left *= 1.0 - cov;
     }
-    colour + left * scene.background
+    (colour, left)
 }
 
 /// The f64 model and the hit's depth (along the view, from the image plane) at offset

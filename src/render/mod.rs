@@ -146,15 +146,27 @@ pub fn render_layers_f64(scene: &Scene, layers: &[Layer]) -> Result<Vec<Pixmap>>
     let prepared = Prepared::new(scene);
     let w = s.width as usize;
     let data = per_row(scene, layers.len(), 4, |j, out| {
-        let row = prepared.row(j, layers);
+        let (row, alpha) = prepared.row_with_alpha(j, layers);
         for (l, dst) in out.iter_mut().enumerate() {
-            for (px, c) in dst.chunks_exact_mut(4).zip(&row[l * w..(l + 1) * w]) {
-                let [r, g, b] = encode_rgb(*c, s.encoding);
-                px.copy_from_slice(&[r, g, b, 255]);
+            for (i, (px, c)) in dst.chunks_exact_mut(4).zip(&row[l * w..(l + 1) * w]).enumerate() {
+                let rgba = if s.transparent {
+                    premultiplied(encode_rgb(*c / alpha[i].max(f64::MIN_POSITIVE), s.encoding), alpha[i])
+                } else {
+                    let [r, g, b] = encode_rgb(*c, s.encoding);
+                    [r, g, b, 255]
+                };
+                px.copy_from_slice(&rgba);
             }
         }
     })?;
     Ok(data.into_iter().map(|d| pixmap(d, s.width, s.height)).collect())
+}
+
+/// Straight 8-bit levels and a coverage in [0, 1] as the premultiplied RGBA of a pixmap.
+pub(crate) fn premultiplied([r, g, b]: [u8; 3], alpha: f64) -> [u8; 4] {
+    let a = (alpha.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+    let c = tiny_skia::ColorU8::from_rgba(r, g, b, a).premultiply();
+    [c.red(), c.green(), c.blue(), c.alpha()]
 }
 
 /// What the f64 path takes: a valid scene, sampled regularly (coverage antialiasing exists
@@ -289,10 +301,18 @@ impl<'a> Prepared<'a> {
 
     /// One row of every layer, layer after layer.
     fn row(&self, j: u32, layers: &[Layer]) -> Vec<Rgb> {
+        self.row_with_alpha(j, layers).0
+    }
+
+    /// [`Prepared::row`], and each pixel's share of samples that hit an object (its alpha
+    /// with a transparent background, where misses add nothing).
+    fn row_with_alpha(&self, j: u32, layers: &[Layer]) -> (Vec<Rgb>, Vec<f64>) {
         let s = self.scene.image;
         let aspect = f64::from(s.width) / f64::from(s.height);
         let w = s.width as usize;
         let mut out = vec![Rgb::ZERO; w * layers.len()];
+        let mut alpha = vec![0.0; w];
+        let background = if s.transparent { Rgb::ZERO } else { self.scene.background };
         let inv = 1.0 / f64::from(s.samples * s.samples);
         for i in 0..s.width {
             if limits::work::over_budget() {
@@ -302,14 +322,17 @@ impl<'a> Prepared<'a> {
                 for k in 0..s.samples {
                     let (u, v) = sample_uv(i, j, k, l, s.samples, s.width, s.height);
                     let sample = self.trace(&self.scene.camera.ray(u, v, aspect));
+                    if sample.is_some() {
+                        alpha[i as usize] += inv;
+                    }
                     for (n, layer) in layers.iter().enumerate() {
-                        let c = sample.as_ref().map_or(self.scene.background, |t| layer.of(t));
+                        let c = sample.as_ref().map_or(background, |t| layer.of(t));
                         out[n * w + i as usize] += c * inv;
                     }
                 }
             }
         }
-        out
+        (out, alpha)
     }
 
     /// The terms seen along `ray`, or `None` for the background.

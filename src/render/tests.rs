@@ -577,3 +577,30 @@ fn every_rule_of_the_model_agrees_on_both_paths() {
         assert!(fast.data().chunks_exact(4).any(|p| p[0] > 10), "{rule}: the image is black");
     }
 }
+
+#[test]
+fn a_transparent_background_gives_alpha_the_covered_share_on_both_paths() {
+    let m = Material { k_d: Rgb::new(0.8, 0.4, 0.2), ..Material::default() };
+    let mut s = scene_with(vec![sphere_object(DVec3::ZERO, 1.0, m)], vec![head_on_light()], 40);
+    s.image.samples = 4;
+    s.image.transparent = true;
+    s.background = Rgb::new(1.0, 0.0, 1.0); // ignored
+    let fast = render(&s).unwrap();
+    let exact = render_layers_f64(&s, &[Layer::Total]).unwrap().remove(0);
+    for img in [&fast, &exact] {
+        assert_eq!(img.pixel(0, 0).unwrap().alpha(), 0, "a corner is empty");
+        assert_eq!(img.pixel(20, 20).unwrap().alpha(), 255, "the centre is covered");
+        let partial = img.pixels().iter().filter(|p| p.alpha() > 0 && p.alpha() < 255).count();
+        assert!(partial > 20, "the silhouette is partly covered: {partial} pixels");
+        assert!(img.pixels().iter().all(|p| p.red() >= p.blue()), "no magenta from the background");
+    }
+    let worst = fast.data().iter().zip(exact.data()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(worst <= 1, "{worst} levels apart");
+    s.image.samples = 1;
+    s.image.antialias = crate::scene::Antialias::Coverage;
+    let covered = render(&s).unwrap();
+    assert!(
+        covered.pixels().iter().any(|p| p.alpha() > 0 && p.alpha() < 255),
+        "coverage mode keeps partial alpha"
+    );
+}

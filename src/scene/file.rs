@@ -209,7 +209,7 @@ fn line_column(text: &str, at: usize) -> (usize, usize) {
 struct SceneFile {
     model: Option<ModelName>,
     ambient: Option<Colour>,
-    background: Option<Colour>,
+    background: Option<Background>,
     image: Option<ImageFile>,
     camera: Option<CameraFile>,
     #[serde(default)]
@@ -414,6 +414,52 @@ fn exact_numbers<'de, const N: usize, A: SeqAccess<'de>>(
     Ok(v)
 }
 
+/// The background: a colour, or `"none"` for a transparent one.
+enum Background {
+    Colour(Colour),
+    None,
+}
+
+impl<'de> Deserialize<'de> for Background {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(BackgroundVisitor)
+    }
+}
+
+struct BackgroundVisitor;
+
+impl<'de> Visitor<'de> for BackgroundVisitor {
+    type Value = Background;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a colour (one number or [r, g, b]) or \"none\" (transparent)")
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<Background, E> {
+        if v == "none" {
+            Ok(Background::None)
+        } else {
+            Err(de::Error::invalid_value(de::Unexpected::Str(v), &self))
+        }
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> std::result::Result<Background, E> {
+        ColourVisitor.visit_f64(v).map(Background::Colour)
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> std::result::Result<Background, E> {
+        ColourVisitor.visit_i64(v).map(Background::Colour)
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> std::result::Result<Background, E> {
+        ColourVisitor.visit_u64(v).map(Background::Colour)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<Background, A::Error> {
+        ColourVisitor.visit_seq(seq).map(Background::Colour)
+    }
+}
+
 /// A colour: `[r, g, b]` or one number for grey.
 struct Colour([f64; 3]);
 
@@ -487,7 +533,8 @@ impl Validator<'_> {
         })
     }
 
-    fn scene(&self, f: SceneFile) -> Result<Scene> {
+    fn scene(&self, mut f: SceneFile) -> Result<Scene> {
+        let background = f.background.take();
         let objects = f.sphere.len() + f.heightfield.len();
         let tessellations = f.sphere.iter().filter_map(|s| s.tessellation.as_ref());
         let polygons = tessellations.map(|t| u64::from(t.segments) * u64::from(t.rings)).sum();
@@ -498,7 +545,12 @@ impl Validator<'_> {
                 ModelName::BlinnPhong => SpecularModel::BlinnPhong,
             },
             ambient: self.colour("ambient", f.ambient, Rgb::ZERO)?,
-            background: self.colour("background", f.background, Rgb::ZERO)?,
+            background: match &background {
+                Some(Background::Colour(Colour(c))) => {
+                    self.colour("background", Some(Colour(*c)), Rgb::ZERO)?
+                }
+                _ => Rgb::ZERO,
+            },
             image: self.image(f.image)?,
             camera: match f.camera {
                 Some(c) => self.camera(c)?,
@@ -516,6 +568,7 @@ impl Validator<'_> {
         for (i, l) in f.light.into_iter().enumerate() {
             scene.lights.push(self.light(&format!("light[{i}]"), l)?);
         }
+        scene.image.transparent = matches!(background, Some(Background::None));
         self.rule(rules::coverage(&scene))?;
         Ok(scene)
     }
@@ -535,6 +588,7 @@ impl Validator<'_> {
                 AntialiasName::Supersample => Antialias::Supersample,
                 AntialiasName::Coverage => Antialias::Coverage,
             },
+            transparent: false,
         };
         self.rule(rules::image(&image))?;
         Ok(image)

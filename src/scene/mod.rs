@@ -70,6 +70,9 @@ pub struct ImageSettings {
     pub encoding: Encoding,
     /// Supersampling or analytic coverage at silhouettes.
     pub antialias: Antialias,
+    /// Where nothing is hit, transparent instead of the background colour: the alpha of a
+    /// pixel is then the share of it the objects cover (for images placed on slides).
+    pub transparent: bool,
 }
 
 impl Default for ImageSettings {
@@ -81,6 +84,7 @@ impl Default for ImageSettings {
             samples: 1,
             encoding: Encoding::Srgb,
             antialias: Antialias::Supersample,
+            transparent: false,
         }
     }
 }

@@ -23,7 +23,7 @@ mod traced;
 
 pub use pow::PowMethod;
 
-use super::coverage::{EdgeSphere, edge_pixel};
+use super::coverage::{EdgeSphere, edge_pixel, edge_pixel_over};
 use crate::camera::{Camera, Projection};
 use crate::color::{Encoding, encode_channel, srgb_lut};
 use crate::lighting::Material;
@@ -201,9 +201,14 @@ impl<'a> Plan<'a> {
             .map(|s| EdgeSphere { c: s.c, center: s.center, radius: s.radius, material: s.material })
             .collect();
         for &i in edges.iter() {
-            let c = edge_pixel(self.scene, self.step, &discs, i, j);
+            let (c, cover) = if self.scene.image.transparent {
+                let (c, left) = edge_pixel_over(self.scene, self.step, &discs, i, j);
+                (c, (1.0 - left) as f32)
+            } else {
+                (edge_pixel(self.scene, self.step, &discs, i, j), 1.0)
+            };
             acc[3 * i as usize..3 * i as usize + 3].copy_from_slice(&[c.x as f32, c.y as f32, c.z as f32]);
-            covered[i as usize] = 1.0;
+            covered[i as usize] = cover;
         }
     }
 
@@ -389,9 +394,21 @@ impl<'a> Plan<'a> {
     fn encode_row(&self, acc: &[f32], covered: &[f32], out: &mut [u8]) {
         let encoding = self.scene.image.encoding;
         let lut = (self.options.encode == EncodeMethod::Lut && encoding == Encoding::Srgb).then(srgb_lut);
+        let transparent = self.scene.image.transparent;
         for (i, px) in out.chunks_exact_mut(4).enumerate() {
             if covered[i] == 0.0 {
-                px.copy_from_slice(&self.background_bytes);
+                px.copy_from_slice(if transparent { &[0; 4] } else { &self.background_bytes });
+                continue;
+            }
+            if transparent {
+                // Straight colour over the share covered, then premultiplied.
+                let level = |x: f32| match lut {
+                    Some(t) => t.encode(x),
+                    None => encode_channel(f64::from(x), encoding),
+                };
+                let a = covered[i].min(1.0);
+                let straight = [0, 1, 2].map(|ch| level(acc[3 * i + ch] / a));
+                px.copy_from_slice(&super::premultiplied(straight, f64::from(a)));
                 continue;
             }
             let rest = (1.0 - covered[i]).max(0.0);

@@ -320,3 +320,11 @@ fn magnitudes_stay_where_the_f32_shader_is_exact() {
     );
     parse_ok("[[sphere]]\nradius = 1e-6\n[[sphere]]\nradius = 1e6\n[sphere.material]\nshininess = 1e6");
 }
+
+#[test]
+fn background_none_is_transparent() {
+    let s = parse_ok("background = \"none\"\n[[sphere]]\n");
+    assert!(s.image.transparent && s.background == Rgb::ZERO);
+    assert!(!parse_ok("background = 0.2").image.transparent);
+    assert_err("background = \"red\"", &["background", "\"none\""]);
+}
