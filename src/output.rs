@@ -1,12 +1,11 @@
 //! PNG encoding and safe, atomic file writes: nothing half-written is ever left on disk,
 //! and no existing file is ever missing while it is replaced.
 //!
-//! PNGs are written as 8-bit RGB (the images are opaque), or 16-bit, with zlib level 3 and
-//! the Sub filter, and with the chunks that say what the levels mean (`sRGB`, or `gAMA`
-//! 1.0 for linear output) and, when asked, how large a pixel is (`pHYs`). Measured on the 14 English figures, one thread: level 3 + Sub takes 62 ms for
-//! 710 KiB, as small as level 6 + adaptive filtering (709 KiB) in 2.4× less time (151 ms);
-//! fdeflate's fast mode takes 19 ms but doubles the size (1360 KiB), and level 9 takes
-//! 446 ms to save 3 % (692 KiB). The criterion benchmark `PNG encoding of fig10` tracks it.
+//! PNGs are written as 8-bit RGB (RGBA where some pixel is not opaque), or 16-bit, with
+//! zlib level 3 and the Sub filter (as small as level 6 with adaptive filtering, in less
+//! than half the time, when it was measured; the criterion benchmark `PNG encoding of
+//! fig10` tracks it), and with the chunks that say what the levels mean (`sRGB`, or `gAMA`
+//! 1.0 for linear output) and, when asked, how large a pixel is (`pHYs`).
 
 use crate::color::Encoding;
 use crate::error::{Error, Result};

@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use tiny_skia::{Path, PathBuilder, Pixmap, Point};
 
-use super::display::Item;
+use super::display::{Image, Item};
 use super::geom::Rect;
 use super::style::Stroke;
 use tiny_skia::Color;
@@ -353,7 +353,16 @@ impl Canvas {
         if rect.is_empty() {
             return;
         }
-        self.items.push(Item::Image { image: Arc::new(image.clone()), rect });
+        self.draw_shared_image(Arc::new(Image::new(image.clone())), rect);
+    }
+
+    /// [`Canvas::draw_image`] of an image other drawings may place too (its PNG is encoded
+    /// once for all of them).
+    pub fn draw_shared_image(&mut self, image: Arc<Image>, rect: Rect) {
+        if rect.is_empty() {
+            return;
+        }
+        self.items.push(Item::Image { image, rect });
     }
 
     /// Runs `f` with drawing clipped to the logical rectangle `rect` (intersected with

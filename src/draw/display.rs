@@ -46,8 +46,8 @@ pub enum Item {
     Text(TextRun),
     /// A raster image (a rendered panel) stretched over `rect`.
     Image {
-        /// The pixels (premultiplied).
-        image: Arc<Pixmap>,
+        /// The pixels, and their PNG once a vector backend has needed it.
+        image: Arc<Image>,
         /// The logical rectangle it fills.
         rect: Rect,
     },
@@ -74,6 +74,35 @@ impl Item {
             Item::Image { rect, .. } => Some(*rect),
             Item::ClipBegin(_) | Item::ClipEnd | Item::GroupBegin(_) | Item::GroupEnd => None,
         }
+    }
+}
+
+/// A raster image of a drawing: its pixels, and their PNG encoding made once for every
+/// SVG and PDF that embeds it (a figure's languages share their panels).
+#[derive(Debug)]
+pub struct Image {
+    /// The pixels (premultiplied).
+    pub pixmap: Pixmap,
+    png: std::sync::OnceLock<Vec<u8>>,
+}
+
+impl Image {
+    /// An image of these pixels.
+    #[must_use]
+    pub fn new(pixmap: Pixmap) -> Image {
+        Image { pixmap, png: std::sync::OnceLock::new() }
+    }
+
+    /// The pixels as PNG, encoded on first use.
+    ///
+    /// # Errors
+    /// As [`crate::output::encode_png`].
+    pub fn png(&self) -> crate::Result<&[u8]> {
+        if let Some(p) = self.png.get() {
+            return Ok(p);
+        }
+        let bytes = crate::output::encode_png(&self.pixmap)?;
+        Ok(self.png.get_or_init(|| bytes))
     }
 }
 

@@ -71,7 +71,7 @@ pub mod ticks;
 
 pub use axis::{Axis, AxisKind, Tick};
 pub use canvas::{Canvas, Drawn, TextBox};
-pub use display::{Item, PlacedGlyph, TextRun};
+pub use display::{Image, Item, PlacedGlyph, TextRun};
 pub use font::has_glyph;
 pub use frame::{Frame, Scale};
 pub use geom::Rect;

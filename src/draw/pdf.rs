@@ -22,7 +22,7 @@ use krilla::paint::{Fill, FillRule, LineCap, LineJoin, Stroke as KStroke, Stroke
 use krilla::surface::Surface;
 use krilla::text::{Font, GlyphId, KrillaGlyph};
 use krilla::{Document, SerializeSettings};
-use tiny_skia::{Color, Path, PathSegment, Pixmap, Transform};
+use tiny_skia::{Color, Path, PathSegment, Transform};
 
 use super::canvas::Canvas;
 use super::display::{Item, PlacedGlyph, TextRun};
@@ -138,7 +138,7 @@ impl Painter<'_, '_> {
                 }
             }
             Item::Text(run) => self.text(run),
-            Item::Image { image, rect } => self.image(image, *rect)?,
+            Item::Image { image, rect } => self.image(image.png()?, *rect)?,
             Item::ClipBegin(path) => {
                 let k = convert(path);
                 if let Some(k) = &k {
@@ -212,9 +212,8 @@ impl Painter<'_, '_> {
         Some(f)
     }
 
-    fn image(&mut self, image: &Pixmap, rect: Rect) -> Result<()> {
-        let png = crate::output::encode_png(image)?;
-        let img = Image::from_png(png.into(), true).map_err(pdf_error)?;
+    fn image(&mut self, png: &[u8], rect: Rect) -> Result<()> {
+        let img = Image::from_png(png.to_vec().into(), true).map_err(pdf_error)?;
         let Some(size) = Size::from_wh(rect.width(), rect.height()) else { return Ok(()) };
         self.surface.push_transform(&KTransform::from_translate(rect.left, rect.top));
         self.surface.draw_image(img, size);

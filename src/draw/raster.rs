@@ -49,7 +49,7 @@ impl Raster {
                 }
             }
             Item::Text(run) => self.text(run),
-            Item::Image { image, rect } => self.image(image, *rect),
+            Item::Image { image, rect } => self.image(&image.pixmap, *rect),
             Item::ClipBegin(path) => {
                 let ts = Transform::from_scale(s, s);
                 let mask = match self.clips.last() {

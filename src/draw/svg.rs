@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use base64::Engine;
-use tiny_skia::{Color, Path, PathSegment, Pixmap};
+use tiny_skia::{Color, Path, PathSegment};
 
 use super::canvas::Canvas;
 use super::display::{Item, TextRun};
@@ -71,7 +71,7 @@ impl Writer {
                 }
             }
             Item::Text(run) => self.text(run),
-            Item::Image { image, rect } => self.image(image, *rect)?,
+            Item::Image { image, rect } => self.image(image.png()?, *rect),
             Item::ClipBegin(path) => {
                 self.clips += 1;
                 let id = self.clips;
@@ -104,8 +104,7 @@ impl Writer {
         self.path(&path, &fill(run.color), Some(&plain_text(&run.markup)));
     }
 
-    fn image(&mut self, image: &Pixmap, rect: Rect) -> Result<()> {
-        let png = crate::output::encode_png(image)?;
+    fn image(&mut self, png: &[u8], rect: Rect) {
         let data = base64::engine::general_purpose::STANDARD.encode(png);
         let _ = writeln!(
             self.out,
@@ -116,7 +115,6 @@ impl Writer {
             num(rect.width()),
             num(rect.height())
         );
-        Ok(())
     }
 }
 

@@ -4,6 +4,7 @@
 
 use super::{Figure, Lang, Options, Tr};
 use crate::camera::Camera;
+use crate::draw::Image;
 use crate::draw::{Anchor, Canvas, Color, HAlign, Point, Rect, Stroke, TextStyle, caption_height, measure};
 use crate::error::{Error, Result};
 use crate::lighting::{Emitter, Light, Material, Rgb};
@@ -11,6 +12,7 @@ use crate::render::{Layer, render_layers};
 use crate::scene::{Object, Scene, Shading};
 use crate::surface::{Sphere, Surface};
 use glam::DVec3;
+use std::sync::Arc;
 
 pub use crate::draw::{SERIES, rgb};
 
@@ -85,7 +87,7 @@ thread_local! {
     /// The panels rendered by the figure being built on this thread, while a build of
     /// several languages of one figure is under way ([`with_shared_renders`]): its English
     /// and Russian versions render the very same scenes.
-    static RENDERS: std::cell::RefCell<Option<Vec<(String, Layer, crate::draw::Pixmap)>>> = const { std::cell::RefCell::new(None) };
+    static RENDERS: std::cell::RefCell<Option<Vec<(String, Layer, Arc<Image>)>>> = const { std::cell::RefCell::new(None) };
 }
 
 /// Runs `f` with the panels it renders kept, so that a scene rendered twice (the same
@@ -98,11 +100,12 @@ pub fn with_shared_renders<R>(f: impl FnOnce() -> R) -> R {
     out
 }
 
-/// `layer` of `scene` through [`render_layers`], or the copy [`with_shared_renders`] kept.
+/// `layer` of `scene` through [`render_layers`], or the one [`with_shared_renders`] kept
+/// (shared, so its PNG in SVG and PDF files is encoded once too).
 ///
 /// # Errors
 /// As [`render_layers`].
-pub fn render_panel(scene: &Scene, layer: Layer) -> Result<crate::draw::Pixmap> {
+pub fn render_panel(scene: &Scene, layer: Layer) -> Result<Arc<Image>> {
     let key = RENDERS.with(|r| r.borrow().is_some()).then(|| format!("{scene:?}"));
     if let Some(k) = &key {
         let hit = RENDERS.with(|r| {
@@ -114,9 +117,9 @@ pub fn render_panel(scene: &Scene, layer: Layer) -> Result<crate::draw::Pixmap> 
             return Ok(p);
         }
     }
-    let image = render_layers(scene, &[layer])?.remove(0);
+    let image = Arc::new(Image::new(render_layers(scene, &[layer])?.remove(0)));
     if let Some(k) = key {
-        RENDERS.with(|r| r.borrow_mut().as_mut().map(|v| v.push((k, layer, image.clone()))));
+        RENDERS.with(|r| r.borrow_mut().as_mut().map(|v| v.push((k, layer, Arc::clone(&image)))));
     }
     Ok(image)
 }
@@ -133,7 +136,7 @@ pub fn draw_render(
     options: &Options,
 ) -> Result<()> {
     let image = render_panel(&sized(scene, rect, samples, options), Layer::Total)?;
-    canvas.group("panel", |c| c.draw_image(&image, rect));
+    canvas.group("panel", |c| c.draw_shared_image(image, rect));
     Ok(())
 }
 
@@ -151,19 +154,22 @@ pub fn draw_layers(
 ) -> Result<()> {
     for &(layer, rect) in panels {
         let image = render_panel(&sized(scene, rect, samples, options), layer)?;
-        canvas.group("panel", |c| c.draw_image(&image, rect));
+        canvas.group("panel", |c| c.draw_shared_image(image, rect));
     }
     Ok(())
 }
 
-/// `scene` with its image size set to `rect` in device pixels.
+/// `scene` with its image size set to `rect` in device pixels, sampled `samples` ×
+/// `samples` per logical unit: at `scale` 2 a device pixel is a quarter of a logical one,
+/// so it takes `samples`/2 × `samples`/2 (at least 1), and a figure drawn for print or an
+/// SVG or PDF costs what its resolution needs, not four times that again.
 #[must_use]
 pub fn sized(scene: &Scene, rect: Rect, samples: u32, options: &Options) -> Scene {
     let (width, height) = device_size(rect, options);
     let mut s = scene.clone();
     s.image.width = width;
     s.image.height = height;
-    s.image.samples = samples;
+    s.image.samples = ((f64::from(samples) / f64::from(options.scale.max(1.0))).round() as u32).max(1);
     s
 }
 

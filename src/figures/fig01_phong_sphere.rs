@@ -162,10 +162,10 @@ pub fn shade_panel(
     panel_title(c, title, panel.title, options);
     let pixels =
         common::render_panel(&common::sized(&scene(panel.shading), image, SAMPLES, options), Layer::Total)?;
-    c.group("panel", |c| c.draw_image(&pixels, image));
+    c.group("panel", |c| c.draw_shared_image(std::sync::Arc::clone(&pixels), image));
     let note = Rect::from_xywh(image.left, image.bottom + 2.0, image.width(), NOTE_H - 2.0);
     c.caption(note, panel.note.get(options.lang), &note_style(), HAlign::Center);
-    Ok(pixels)
+    Ok(pixels.pixmap.clone())
 }
 
 /// n × n samples per pixel of the sphere renders.

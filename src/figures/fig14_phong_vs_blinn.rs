@@ -307,8 +307,9 @@ fn build(options: &Options) -> Result<Canvas> {
             // panel (its dark far pixels may match the unseen background's black).
             let background =
                 (col < SPHERE_ALPHAS.len()).then(|| encode_rgb(scene.background, scene.image.encoding));
-            let image = common::render_panel(&common::sized(&scene, rect, 1, options), Layer::Total)?;
-            c.group("panel", |c| c.draw_image(&image, rect));
+            let shared = common::render_panel(&common::sized(&scene, rect, 1, options), Layer::Total)?;
+            let image = shared.pixmap.clone();
+            c.group("panel", |c| c.draw_shared_image(shared, rect));
             if col == SPHERE_ALPHAS.len() {
                 plane_overlay(&mut c, &scene, rect, row == 0, options);
             }

@@ -18,8 +18,7 @@
 //! Lipschitz step and the first zero of the Taylor lower bound |f| + f′·s − ½·M·s², which
 //! closes in on the surface like Newton's method, and, once the Taylor upper bound reaches
 //! zero where f surely still falls, straight to that point, which brackets exactly one root.
-//! Every step is still one that cannot pass a root. For scenes/bumps.toml (640 × 400,
-//! 2 × 2 samples) this cut the CPU time of `phongfig render` from 1.78 s to 0.27 s.
+//! Every step is still one that cannot pass a root (`phongfig bench` reports what it costs).
 //!
 //! Waves and heightmaps get such a grid too: a wave's bounds are exact on a cell (its
 //! argument spans an interval there), a heightmap's come from the samples a cell's
