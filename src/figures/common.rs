@@ -83,11 +83,14 @@ pub fn device_size(rect: Rect, options: &Options) -> (u32, u32) {
     (px(rect.width()), px(rect.height()))
 }
 
+/// The panels kept by [`with_shared_renders`]: each scene's `Debug` text, the layer, the image.
+type SharedRenders = Vec<(String, Layer, Arc<Image>)>;
+
 thread_local! {
     /// The panels rendered by the figure being built on this thread, while a build of
     /// several languages of one figure is under way ([`with_shared_renders`]): its English
     /// and Russian versions render the very same scenes.
-    static RENDERS: std::cell::RefCell<Option<Vec<(String, Layer, Arc<Image>)>>> = const { std::cell::RefCell::new(None) };
+    static RENDERS: std::cell::RefCell<Option<SharedRenders>> = const { std::cell::RefCell::new(None) };
 }
 
 /// Runs `f` with the panels it renders kept, so that a scene rendered twice (the same
