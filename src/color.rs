@@ -32,26 +32,25 @@ pub fn clamp_unit(x: f64) -> f64 {
     if x > 0.0 { x.min(1.0) } else { 0.0 }
 }
 
+/// One linear channel clamped and encoded, in [0, 1].
+fn encoded(x: f64, encoding: Encoding) -> f64 {
+    let x = clamp_unit(x);
+    match encoding {
+        Encoding::Srgb => srgb_oetf(x),
+        Encoding::Linear => x,
+    }
+}
+
 /// One linear channel to its 8-bit level: clamp, encode, round to nearest.
 #[must_use]
 pub fn encode_channel(x: f64, encoding: Encoding) -> u8 {
-    let x = clamp_unit(x);
-    let v = match encoding {
-        Encoding::Srgb => srgb_oetf(x),
-        Encoding::Linear => x,
-    };
-    (v * 255.0 + 0.5) as u8
+    (encoded(x, encoding) * 255.0 + 0.5) as u8
 }
 
 /// One linear channel to its 16-bit level: clamp, encode, round to nearest.
 #[must_use]
 pub fn encode_channel16(x: f64, encoding: Encoding) -> u16 {
-    let x = clamp_unit(x);
-    let v = match encoding {
-        Encoding::Srgb => srgb_oetf(x),
-        Encoding::Linear => x,
-    };
-    (v * 65535.0 + 0.5) as u16
+    (encoded(x, encoding) * 65535.0 + 0.5) as u16
 }
 
 /// A linear RGB colour to its three 8-bit levels.

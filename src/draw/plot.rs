@@ -16,7 +16,7 @@ use super::axis::{Axis, Tick};
 use super::canvas::Canvas;
 use super::frame::{Frame, Scale};
 use super::geom::Rect;
-use super::sample::{clip, sample};
+use super::sample::{clip, finite_pieces, sample};
 use super::style::Stroke;
 use super::text::{Anchor, TextMetrics, TextStyle, anchored_box, measure};
 
@@ -346,12 +346,7 @@ impl Plot {
         canvas.group("curve", |canvas| {
             let screen: Vec<(f64, f64)> =
                 points.iter().map(|&(x, y)| self.frame.to_canvas_f64(x, y)).collect();
-            let pieces: Vec<Vec<(f64, f64)>> = screen
-                .split(|p| !(p.0.is_finite() && p.1.is_finite()))
-                .filter(|p| p.len() >= 2)
-                .map(<[_]>::to_vec)
-                .collect();
-            self.draw_pieces(canvas, &pieces, stroke);
+            self.draw_pieces(canvas, &finite_pieces(&screen), stroke);
         });
     }
 

@@ -13,7 +13,7 @@ use tiny_skia::{Color, PathBuilder, Point};
 
 use super::canvas::Canvas;
 use super::geom::{Rect, dir};
-use super::sample::{clip, sample};
+use super::sample::{clip, finite_pieces, sample};
 use super::shapes::push_arc;
 use super::style::Stroke;
 use super::text::{Anchor, TextStyle, measure, place_outside};
@@ -254,12 +254,7 @@ impl PolarPlot {
                 return;
             }
             let screen: Vec<(f64, f64)> = points.iter().map(|&(t, r)| self.to_canvas_f64(t, r)).collect();
-            let pieces: Vec<Vec<(f64, f64)>> = screen
-                .split(|p| !(p.0.is_finite() && p.1.is_finite()))
-                .filter(|p| p.len() >= 2)
-                .map(<[_]>::to_vec)
-                .collect();
-            self.draw_pieces(canvas, &pieces, stroke);
+            self.draw_pieces(canvas, &finite_pieces(&screen), stroke);
         });
     }
 

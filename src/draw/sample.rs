@@ -154,6 +154,16 @@ fn clip_segment(a: P, b: P, x0: f64, y0: f64, x1: f64, y1: f64) -> Option<(P, P,
     Some((at(t0), at(t1), t1 < 1.0))
 }
 
+/// The runs of finite points of a polyline (a point that is not finite splits it), those
+/// of two points or more.
+pub(crate) fn finite_pieces(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    points
+        .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+        .filter(|p| p.len() >= 2)
+        .map(<[_]>::to_vec)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
