@@ -690,8 +690,7 @@ fn run_figures(args: &FiguresArgs) -> Result<(), Error> {
         None => {
             let formats = formats(&args.format);
             for lang in langs {
-                let dir = args.out.join(lang.folder());
-                std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+                output::create_folder(&args.out.join(lang.folder()))?;
             }
             let paths: Vec<PathBuf> = jobs.iter().flat_map(|j| formats.iter().map(|f| j.path(*f))).collect();
             output::check_targets(&paths)?;

@@ -151,6 +151,21 @@ pub fn check_targets(paths: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
+/// Creates `dir` and the folders above it where missing.
+///
+/// # Errors
+/// [`Error::Io`] naming the first part of the path that exists and is not a folder (`--out
+/// afile`), or the operating system's reason.
+pub fn create_folder(dir: &Path) -> Result<()> {
+    let dir: PathBuf = dir.components().collect(); // without a trailing separator
+    let not_a_folder = dir.ancestors().find(|a| std::fs::metadata(a).is_ok_and(|m| !m.is_dir()));
+    if let Some(file) = not_a_folder {
+        let message = "exists and is not a folder, so the output folder cannot be made there";
+        return Err(Error::Io { path: file.to_owned(), source: std::io::Error::other(message) });
+    }
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })
+}
+
 /// Refuses targets that are inputs of the same run (the scene file, a heightmap): the same
 /// file by its identity (device and inode), not by its name, so `./s.toml`, a link to it
 /// or `dir/../s.toml` are all caught.

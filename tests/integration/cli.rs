@@ -426,3 +426,15 @@ fn quiet_prints_nothing_verbose_says_the_path_and_no_bar_is_drawn_off_a_terminal
     let o = phongfig(&["render", "scenes/sphere.toml", "-o", png.to_str().unwrap(), "-q", "-v"]);
     assert!(!o.status.success(), "--quiet and --verbose conflict");
 }
+
+#[test]
+fn an_output_folder_that_is_a_file_is_named_as_such() {
+    let dir = Scratch::new("out-is-file");
+    let file = dir.write("afile", "x");
+    for out in [file.clone(), file.join("sub")] {
+        let o = phongfig(&["figures", "--only", "4", "--out", out.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert!(!o.status.success() && err.contains("afile: exists and is not a folder"), "{err}");
+        assert!(!err.contains("os error 17"), "{err}");
+    }
+}
