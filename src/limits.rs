@@ -1,5 +1,8 @@
 //! Time-independent resource limits. Anything above them is refused with
-//! [`crate::Error::TooLarge`] or [`crate::Error::Invalid`] before any work or allocation.
+//! [`crate::Error::TooLarge`] or [`crate::Error::Invalid`] before any work or allocation,
+//! but for the march work of heightfields and polygons ([`MAX_MARCH_WORK`]), which is only
+//! known while rendering: it is metered per row ([`work::Meter`]) and a render over it
+//! stops there with [`crate::Error::TooLarge`].
 
 /// Most pixels in one output image (64 Mi: 8192 × 8192, 256 MiB as RGBA).
 pub const MAX_PIXELS: u64 = 1 << 26;
@@ -129,13 +132,21 @@ pub mod work {
             Arc::new(Meter { used: AtomicU64::new(0), budget })
         }
 
-        /// Runs `f` (one row of a render) with this meter charged on this thread.
+        /// Runs `f` (one row of a render) with this meter charged on this thread: exactly
+        /// the units charged inside `f`, and the meter before is back afterwards, even if
+        /// `f` panics.
         pub fn run<R>(self: &Arc<Self>, f: impl FnOnce() -> R) -> R {
-            let previous = CURRENT.with(|c| c.replace(Some(Arc::clone(self))));
-            let out = f();
-            flush();
-            CURRENT.with(|c| *c.borrow_mut() = previous);
-            out
+            /// Credits what `f` charged to this meter and puts the previous one back.
+            struct Restore(Option<Arc<Meter>>);
+            impl Drop for Restore {
+                fn drop(&mut self) {
+                    flush();
+                    CURRENT.with(|c| *c.borrow_mut() = self.0.take());
+                }
+            }
+            flush(); // units charged before belong to the meter before (or to none)
+            let _restore = Restore(CURRENT.with(|c| c.replace(Some(Arc::clone(self)))));
+            f()
         }
 
         /// The units used so far.
@@ -203,6 +214,20 @@ mod tests {
             charge(1 << 20); // a flush inside the row
             assert!(over_budget());
         });
+    }
+
+    #[test]
+    fn a_meter_inside_another_gets_only_its_own_units_and_a_panic_puts_the_outer_back() {
+        let (outer, inner) = (Meter::new(1 << 30), Meter::new(1 << 30));
+        outer.run(|| {
+            charge(5);
+            inner.run(|| charge(3));
+            charge(2);
+            let caught = std::panic::catch_unwind(|| inner.run(|| panic!("a row that panics")));
+            assert!(caught.is_err());
+            charge(1);
+        });
+        assert_eq!((outer.used(), inner.used()), (8, 3));
     }
 
     #[test]

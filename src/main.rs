@@ -9,7 +9,7 @@ use phongfig::export::{self, ImageFormat};
 use phongfig::figures::{self, Format, Lang};
 use phongfig::lighting::SpecularModel;
 use phongfig::render::{self, fast, layer_plan};
-use phongfig::scene::{LoadOptions, Override};
+use phongfig::scene::{Antialias, LoadOptions, Override};
 use phongfig::{Error, Scene, bench, limits, metrics, output};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -44,19 +44,21 @@ fn verbose() -> bool {
 /// A progress bar with ETA on standard error for the renders of `work` when it takes more
 /// than a second: drawn only when standard error is a terminal, and never with --quiet.
 fn with_progress<T>(what: &str, work: impl FnOnce() -> T) -> T {
-    use std::sync::atomic::AtomicBool;
+    use std::sync::mpsc::RecvTimeoutError;
     if quiet() {
         return work();
     }
-    let done = std::sync::Arc::new(AtomicBool::new(false));
+    // The watcher wakes every 100 ms, and at once when `work` ends (the sender is dropped).
+    let (finished, wait) = std::sync::mpsc::channel::<()>();
     let watcher = {
-        let (done, what) = (std::sync::Arc::clone(&done), what.to_owned());
+        let what = what.to_owned();
         std::thread::spawn(move || {
             let start = std::time::Instant::now();
             let (done0, total0) = render::progress::rows();
             let mut bar: Option<indicatif::ProgressBar> = None;
-            while !done.load(Ordering::Relaxed) {
-                std::thread::sleep(std::time::Duration::from_millis(100));
+            while let Err(RecvTimeoutError::Timeout) =
+                wait.recv_timeout(std::time::Duration::from_millis(100))
+            {
                 let (d, t) = render::progress::rows();
                 if bar.is_none() && start.elapsed().as_secs_f64() > 1.0 && t > total0 {
                     let b = indicatif::ProgressBar::new(t - total0);
@@ -80,7 +82,7 @@ fn with_progress<T>(what: &str, work: impl FnOnce() -> T) -> T {
         })
     };
     let out = work();
-    done.store(true, Ordering::Relaxed);
+    drop(finished);
     let _ = watcher.join();
     out
 }
@@ -504,8 +506,13 @@ fn run_grid(args: &GridArgs) -> Result<(), Error> {
             a.display()
         )));
     }
+    // Both targets are checked together, before anything is rendered.
+    let targets: Vec<PathBuf> = args.output.iter().chain(&args.animate).cloned().collect();
+    output::check_targets(&targets)?;
+    output::check_not_inputs(&targets, std::slice::from_ref(&args.from.scene))?;
     let load = args.from.load_options()?;
     let source = figures::custom::Source { path: &args.from.scene, options: &load };
+    let scenes = sweep.scenes(&source)?;
     let mut files = Vec::new();
     if let (Some(out), Some(format)) = (&args.output, format) {
         let grid_options = figures::custom::GridOptions {
@@ -513,13 +520,13 @@ fn run_grid(args: &GridArgs) -> Result<(), Error> {
             profile: args.profile,
             caption: args.from.caption.clone(),
         };
-        let canvas = figures::custom::grid(&source, &sweep, &grid_options, &args.from.options(format))?;
+        let canvas = figures::custom::grid(&sweep, &scenes, &grid_options, &args.from.options(format))?;
         files.push((out.clone(), figures::encode_canvas(&canvas, format, args.from.caption.as_deref())?));
     }
     if let Some(a) = &args.animate {
         files.push((
             a.clone(),
-            figures::custom::animation(&source, &sweep, args.fps, &args.from.options(Format::Png))?,
+            figures::custom::animation(&sweep, &scenes, args.fps, &args.from.options(Format::Png))?,
         ));
     }
     output::write_atomically(&files)
@@ -606,8 +613,21 @@ fn run_render(args: &RenderArgs) -> Result<(), Error> {
             ModelArg::BlinnPhong => SpecularModel::BlinnPhong,
         };
     }
-    let source = format!("{} with the command-line options", args.scene.display());
+    let file = if is_stdio(&args.scene) { "<stdin>".into() } else { args.scene.display().to_string() };
+    let flags =
+        args.width.is_some() || args.height.is_some() || args.samples.is_some() || args.model.is_some();
+    let source = if flags { format!("{file} with the command-line options") } else { file };
     scene.check().map_err(|v| v.in_source(&source))?;
+    if matches!(format, ImageFormat::Png16 | ImageFormat::Pfm) && scene.image.antialias == Antialias::Coverage
+    {
+        return Err(Error::Invalid {
+            file: source,
+            key: "image.antialias".into(),
+            message: "16-bit and float images (png16, pfm) are rendered on the f64 path, which samples \
+                      regularly: \"coverage\" is for 8-bit PNG, SVG and PDF; use \"supersample\""
+                .into(),
+        });
+    }
     let layers = layer_plan(&scene, args.terms);
     let paths: Vec<PathBuf> = layers
         .iter()

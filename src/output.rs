@@ -137,10 +137,7 @@ pub fn check_targets(paths: &[PathBuf]) -> Result<()> {
         if paths[..k].contains(path) {
             return Err(fail(path, "the same file is to be written twice"));
         }
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
+        let dir = folder(path);
         if !std::fs::metadata(dir).is_ok_and(|m| m.is_dir()) {
             return Err(fail(dir, "the output folder does not exist"));
         }
@@ -203,14 +200,20 @@ fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
 /// [`Error::Io`] naming the folder.
 pub fn save_new_in(dir: &Path, prefix: &str, suffix: &str, bytes: &[u8]) -> Result<PathBuf> {
     let io = |source| Error::Io { path: dir.to_owned(), source };
+    let mut file = new_file_builder(prefix, suffix).tempfile_in(dir).map_err(io)?;
+    file.write_all(bytes).map_err(io)?;
+    let (_, path) = file.keep().map_err(|e| io(e.error))?;
+    Ok(path)
+}
+
+/// Fresh files named `prefix` + random + `suffix`, with the permissions a new file gets
+/// (0666 less the umask, not tempfile's 0600).
+fn new_file_builder<'a>(prefix: &'a str, suffix: &'a str) -> tempfile::Builder<'a, 'a> {
     let mut b = tempfile::Builder::new();
     b.prefix(prefix).suffix(suffix);
     #[cfg(unix)]
     b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let mut file = b.tempfile_in(dir).map_err(io)?;
-    file.write_all(bytes).map_err(io)?;
-    let (_, path) = file.keep().map_err(|e| io(e.error))?;
-    Ok(path)
+    b
 }
 
 /// Writes several files all or nothing, each replaced in one step.
@@ -247,6 +250,9 @@ pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     for (path, _) in files {
         backups.push(Pending::backup(path).map_err(io(path))?);
     }
+    // A target that is new has no backup: until the whole set is in place, the signal
+    // handler removes it, as the error path below does.
+    let mut created = Vec::new();
     for (k, ((path, _), temp)) in files.iter().zip(&mut temps).enumerate() {
         if let Err(source) = temp.persist(path) {
             for ((target, _), backup) in files[..k].iter().zip(&mut backups) {
@@ -256,9 +262,16 @@ pub fn write_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
                     let _ = std::fs::remove_file(target);
                 }
             }
+            live().retain(|(p, _)| !created.contains(p));
             return Err(Error::Io { path: path.clone(), source });
         }
+        if backups[k].is_none() {
+            live().push((path.clone(), None));
+            created.push(path.clone());
+        }
     }
+    drop(backups);
+    live().retain(|(p, _)| !created.contains(p));
     Ok(())
 }
 
@@ -292,11 +305,7 @@ impl Pending {
     /// file gets (0666 less the umask).
     fn temporary(target: &Path, bytes: &[u8]) -> std::io::Result<Pending> {
         let prefix = Pending::prefix(target);
-        let mut b = tempfile::Builder::new();
-        b.prefix(&prefix).suffix(TEMP_SUFFIX);
-        #[cfg(unix)]
-        b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-        let mut file = b.tempfile_in(folder(target))?;
+        let mut file = new_file_builder(&prefix, TEMP_SUFFIX).tempfile_in(folder(target))?;
         live().push((file.path().to_owned(), None));
         file.write_all(bytes)?;
         file.as_file().sync_all()?;
@@ -364,15 +373,22 @@ fn recover_leftovers(target: &Path) {
     for entry in entries.flatten() {
         let file = entry.file_name().to_string_lossy().into_owned();
         let Some(rest) = file.strip_prefix(&prefix) else { continue };
-        let pid = rest.split('.').next().and_then(|p| p.parse::<u32>().ok());
-        if pid.is_some_and(process_is_alive) {
+        let (rest, is_backup) = match (rest.strip_suffix(TEMP_SUFFIX), rest.strip_suffix(BACKUP_SUFFIX)) {
+            (Some(r), _) => (r, false),
+            (_, Some(r)) => (r, true),
+            _ => continue,
+        };
+        // Exactly `PID.RANDOM`: `.a.png.1.x.phongfig-tmp` is a leftover of `a.png`, not of `a`.
+        let Some((pid, random)) = rest.split_once('.') else { continue };
+        let Ok(pid) = pid.parse::<u32>() else { continue };
+        if random.is_empty() || !random.bytes().all(|b| b.is_ascii_alphanumeric()) || process_is_alive(pid) {
             continue;
         }
         let path = entry.path();
-        if file.ends_with(TEMP_SUFFIX) {
-            let _ = std::fs::remove_file(&path);
-        } else if file.ends_with(BACKUP_SUFFIX) {
+        if is_backup {
             restore(&path, target);
+        } else {
+            let _ = std::fs::remove_file(&path);
         }
     }
 }
@@ -386,12 +402,18 @@ fn process_is_alive(pid: u32) -> bool {
 /// Undoes what this process has not finished writing: removes its temporaries and
 /// restores its backups over their targets. For the CLI's SIGINT / SIGTERM handler; a
 /// kill that cannot be handled (SIGKILL) leaves them for the next run to clean up.
+///
+/// The list stays locked afterwards, so no other thread starts a file before the process
+/// exits.
 pub fn clean_up_after_signal() {
-    undo_pending(|_| true);
+    std::mem::forget(undo_pending(|_| true));
 }
 
-/// Undoes this process's pending files whose paths `which` picks.
-fn undo_pending(which: impl Fn(&Path) -> bool) {
+/// Undoes this process's pending files whose paths `which` picks; returns the list, still
+/// locked.
+fn undo_pending(
+    which: impl Fn(&Path) -> bool,
+) -> std::sync::MutexGuard<'static, Vec<(PathBuf, Option<PathBuf>)>> {
     let mut pending = live();
     for (path, target) in pending.iter().filter(|(p, _)| which(p)) {
         if let Some(t) = target {
@@ -401,6 +423,7 @@ fn undo_pending(which: impl Fn(&Path) -> bool) {
         }
     }
     pending.retain(|(p, _)| !which(p));
+    pending
 }
 
 /// Renames a backup over its target; a backup that is still a link to the target itself
@@ -523,6 +546,18 @@ mod tests {
     }
 
     #[test]
+    fn leftovers_of_a_longer_name_are_not_taken_for_a_targets() {
+        let dir = scratch("longer-name");
+        // `.a.png.1.x…` belongs to a.png (pid 1 is alive); writing `a` must leave it alone.
+        std::fs::write(dir.join(".a.png.1.abc.phongfig-tmp"), b"live").unwrap();
+        std::fs::write(dir.join(".a.png.1.def.phongfig-bak"), b"live backup").unwrap();
+        write_atomically(&[(dir.join("a"), b"a".to_vec()), (dir.join("b"), b"b".to_vec())]).unwrap();
+        assert_eq!(names(&dir), [".a.png.1.abc.phongfig-tmp", ".a.png.1.def.phongfig-bak", "a", "b"]);
+        assert_eq!(std::fs::read(dir.join("a")).unwrap(), b"a");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn the_signal_clean_up_removes_temporaries_and_restores_backups() {
         let dir = scratch("signal");
         let target = dir.join("t.png");
@@ -530,14 +565,14 @@ mod tests {
         let mine = |p: &Path| p.starts_with(&dir); // not the files of tests running beside
         let temp = Pending::temporary(&target, b"new").unwrap();
         let backup = Pending::backup(&target).unwrap().unwrap();
-        undo_pending(mine); // a signal before the target was replaced
+        drop(undo_pending(mine)); // a signal before the target was replaced
         assert_eq!(names(&dir), ["t.png"]);
         assert_eq!(std::fs::read(&target).unwrap(), b"old");
         drop((temp, backup));
         let mut temp = Pending::temporary(&target, b"new").unwrap();
         let backup = Pending::backup(&target).unwrap().unwrap();
         temp.persist(&target).unwrap();
-        undo_pending(mine); // a signal after it was
+        drop(undo_pending(mine)); // a signal after it was
         assert_eq!(names(&dir), ["t.png"]);
         assert_eq!(std::fs::read(&target).unwrap(), b"old");
         drop(backup);

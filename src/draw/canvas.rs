@@ -174,12 +174,6 @@ impl Canvas {
         super::pdf::to_pdf(self, title)
     }
 
-    /// Consumes the canvas and rasterises it ([`Canvas::to_pixmap`]).
-    #[must_use]
-    pub fn into_pixmap(self) -> Option<Pixmap> {
-        self.to_pixmap()
-    }
-
     /// Appends another canvas's items, drawn at the same place (its top-left corner at
     /// this one's), with its background under them where it differs from this one's.
     pub fn append(&mut self, other: Canvas) {

@@ -83,8 +83,8 @@ pub fn device_size(rect: Rect, options: &Options) -> (u32, u32) {
     (px(rect.width()), px(rect.height()))
 }
 
-/// The panels kept by [`with_shared_renders`]: each scene's `Debug` text, the layer, the image.
-type SharedRenders = Vec<(String, Layer, Arc<Image>)>;
+/// The panels kept by [`with_shared_renders`]: the scene, the layer, the image.
+type SharedRenders = Vec<(Scene, Layer, Arc<Image>)>;
 
 thread_local! {
     /// The panels rendered by the figure being built on this thread, while a build of
@@ -94,8 +94,8 @@ thread_local! {
 }
 
 /// Runs `f` with the panels it renders kept, so that a scene rendered twice (the same
-/// figure in another language) is rendered once. Scenes have no `Hash` (they hold floats);
-/// their `Debug` text, which prints every field, is the key.
+/// figure in another language) is rendered once. A figure has a few panels, so they are
+/// looked up by comparing whole scenes.
 pub fn with_shared_renders<R>(f: impl FnOnce() -> R) -> R {
     RENDERS.with(|r| *r.borrow_mut() = Some(Vec::new()));
     let out = f();
@@ -109,21 +109,20 @@ pub fn with_shared_renders<R>(f: impl FnOnce() -> R) -> R {
 /// # Errors
 /// As [`render_layers`].
 pub fn render_panel(scene: &Scene, layer: Layer) -> Result<Arc<Image>> {
-    let key = RENDERS.with(|r| r.borrow().is_some()).then(|| format!("{scene:?}"));
-    if let Some(k) = &key {
-        let hit = RENDERS.with(|r| {
-            r.borrow()
-                .as_ref()
-                .and_then(|v| v.iter().find(|(s, l, _)| s == k && *l == layer).map(|e| e.2.clone()))
-        });
-        if let Some(p) = hit {
-            return Ok(p);
-        }
+    let hit = RENDERS.with(|r| {
+        r.borrow()
+            .as_ref()
+            .and_then(|v| v.iter().find(|(s, l, _)| s == scene && *l == layer).map(|e| Arc::clone(&e.2)))
+    });
+    if let Some(p) = hit {
+        return Ok(p);
     }
     let image = Arc::new(Image::new(render_layers(scene, &[layer])?.remove(0)));
-    if let Some(k) = key {
-        RENDERS.with(|r| r.borrow_mut().as_mut().map(|v| v.push((k, layer, Arc::clone(&image)))));
-    }
+    RENDERS.with(|r| {
+        if let Some(v) = r.borrow_mut().as_mut() {
+            v.push((scene.clone(), layer, Arc::clone(&image)));
+        }
+    });
     Ok(image)
 }
 

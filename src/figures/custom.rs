@@ -189,6 +189,16 @@ impl Sweep {
     }
 }
 
+/// Refuses scenes that are not one per panel of the sweep.
+fn check_panels(sweep: &Sweep, scenes: &[Scene]) -> Result<()> {
+    let (rows, cols) = sweep.shape();
+    if scenes.len() == rows * cols {
+        Ok(())
+    } else {
+        Err(Error::Usage(format!("{} scenes for a sweep of {rows} × {cols} panels", scenes.len())))
+    }
+}
+
 /// What a grid shows besides its panels.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GridOptions {
@@ -234,13 +244,19 @@ pub fn header(key: &str, value: &str) -> String {
 const PROFILE_X: Tr = tr("$x$ (pixels of the image row)", "$x$ (пиксели строки изображения)");
 const PROFILE_Y: Tr = tr("8-bit level (mean of R, G, B)", "8-битный уровень (среднее R, G, B)");
 
-/// The sweep as a grid of rendered panels with headers.
+/// The sweep as a grid of rendered panels with headers; `scenes` are the sweep's
+/// ([`Sweep::scenes`]), made once for the grid and the animation alike.
 ///
 /// # Errors
-/// As [`Sweep::scenes`] and [`crate::render::render`]; [`Error::Usage`] for a profile row
-/// outside the image.
-pub fn grid(source: &Source, sweep: &Sweep, grid_options: &GridOptions, options: &Options) -> Result<Canvas> {
-    let scenes = sweep.scenes(source)?;
+/// As [`crate::render::render`]; [`Error::Usage`] for a profile row outside the image, or
+/// scenes that are not the sweep's panels.
+pub fn grid(
+    sweep: &Sweep,
+    scenes: &[Scene],
+    grid_options: &GridOptions,
+    options: &Options,
+) -> Result<Canvas> {
+    check_panels(sweep, scenes)?;
     let (rows, cols) = sweep.shape();
     let (pw, ph) = (scenes[0].image.width as f32, scenes[0].image.height as f32);
     if let Some(r) = grid_options.profile.filter(|r| *r >= scenes[0].image.height) {
@@ -356,9 +372,11 @@ fn draw_profile(
 ///
 /// # Errors
 /// As [`grid`], and [`Error::Image`] if the encoder fails.
-pub fn animation(source: &Source, sweep: &Sweep, fps: u16, options: &Options) -> Result<Vec<u8>> {
-    let scenes = sweep.scenes(source)?;
+pub fn animation(sweep: &Sweep, scenes: &[Scene], fps: u16, options: &Options) -> Result<Vec<u8>> {
+    check_panels(sweep, scenes)?;
     let cols = sweep.cols.values.len();
+    // Every frame has the first scene's size (an APNG's frames are equal), as a grid's panels do.
+    let size = (scenes[0].image.width as f32, scenes[0].image.height as f32);
     let frames: Vec<crate::draw::Pixmap> = scenes
         .iter()
         .enumerate()
@@ -367,16 +385,16 @@ pub fn animation(source: &Source, sweep: &Sweep, fps: u16, options: &Options) ->
             if let Some(r) = &sweep.rows {
                 title = format!("{}, {title}", header(&r.key, &r.values[k / cols]));
             }
-            frame(scene, &title, options)
+            frame(scene, size, &title, options)
         })
         .collect::<Result<_>>()?;
     apng(&frames, fps)
 }
 
-/// One frame: the panel under a title strip.
-fn frame(scene: &Scene, title: &str, options: &Options) -> Result<crate::draw::Pixmap> {
+/// One frame: the panel, `size` logical pixels, under a title strip.
+fn frame(scene: &Scene, size: (f32, f32), title: &str, options: &Options) -> Result<crate::draw::Pixmap> {
     let g = Grid { title_height: 28.0, ..Grid::new(1, 1) };
-    let (w, h) = g.canvas_size(scene.image.width as f32, scene.image.height as f32);
+    let (w, h) = g.canvas_size(size.0, size.1);
     let mut c = canvas(w, h, options)?;
     let cell = g.split(w, h).panels[0];
     c.text(cell.title.center(), title, &label_style(), Anchor::CENTER);

@@ -127,8 +127,7 @@ pub fn build(
         .collect::<Result<_>>()?;
     // Back in the jobs' order.
     let mut all: Vec<(PathBuf, Vec<u8>)> = built.into_iter().flatten().collect();
-    let position =
-        |p: &PathBuf| jobs.iter().position(|j| p.starts_with(&j.stem) || p.with_extension("") == j.stem);
+    let position = |p: &PathBuf| jobs.iter().position(|j| p.with_extension("") == j.stem);
     all.sort_by_key(|(p, _)| position(p));
     Ok(all)
 }

@@ -86,7 +86,8 @@ pub struct LinearImage {
 /// the scene, else through the f64 path of this module.
 ///
 /// # Errors
-/// [`crate::Error::Invalid`] for a scene that breaks a rule of [`Scene::validate`].
+/// [`crate::Error::Invalid`] for a scene that breaks a rule of [`Scene::validate`];
+/// [`crate::Error::TooLarge`] for one over a work budget ([`crate::limits`]).
 pub fn render(scene: &Scene) -> Result<Pixmap> {
     Ok(render_layers(scene, &[Layer::Total])?.remove(0))
 }
@@ -177,7 +178,9 @@ fn check_f64(scene: &Scene) -> Result<()> {
         return Err(crate::Error::Invalid {
             file: "scene".into(),
             key: "image.antialias".into(),
-            message: "the f64 path samples regularly; \"coverage\" exists only in render".into(),
+            message: "the f64 path (16-bit and float images) samples regularly; \"coverage\" is drawn \
+                      only by the fast path (8-bit images): use \"supersample\""
+                .into(),
         });
     }
     Ok(())

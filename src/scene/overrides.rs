@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 /// One override of a scene key.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
-    /// The key path as written (`light[0].focus`).
+    /// The key path as errors print it (`light[0].focus`).
     pub key: String,
     /// The value, a TOML value (a bare word that is not TOML is taken as a string:
     /// `model=phong`).
@@ -41,13 +41,16 @@ impl Override {
         }
         let path =
             key.split('.').map(segment).collect::<Option<Vec<_>>>().ok_or_else(|| usage("not a key path"))?;
-        Ok(Override { key: key.to_owned(), value: toml_value(value), source: format!("{flag} {arg}"), path })
-    }
-
-    /// The same key with another value (for sweeps).
-    #[must_use]
-    pub fn with_value(&self, value: &str, flag: &str) -> Override {
-        Override { value: toml_value(value), source: format!("{flag} {}={value}", self.key), ..self.clone() }
+        // The key as errors print it (`light[00]` is `light[0]`), so `covers` matches them.
+        let key = path
+            .iter()
+            .map(|s| match s {
+                Segment::Key(k) => k.clone(),
+                Segment::Index(k, i) => format!("{k}[{i}]"),
+            })
+            .collect::<Vec<_>>()
+            .join(".");
+        Ok(Override { key, value: toml_value(value), source: format!("{flag} {arg}"), path })
     }
 
     /// True when `key` (as an error names it) is this override's key or lies under it.
@@ -184,5 +187,8 @@ mod tests {
         assert!(
             !o.covers("sphere[1].materials") && !o.covers("sphere[10].material") && !o.covers("sphere[1]")
         );
+        let spelled = Override::parse("light[+00].focus=1", "--set").unwrap();
+        assert_eq!(spelled.key, "light[0].focus");
+        assert!(spelled.covers("light[0].focus"));
     }
 }

@@ -31,7 +31,8 @@ fn example_grid() -> phongfig::draw::Canvas {
     let options =
         GridOptions { delta: true, profile: Some(60), caption: Some("$α$ swept under both models.".into()) };
     let path = root().join("scenes/sphere.toml");
-    custom::grid(&sphere_source(&path, &load), &sweep, &options, &Options::default()).unwrap()
+    let scenes = sweep.scenes(&sphere_source(&path, &load)).unwrap();
+    custom::grid(&sweep, &scenes, &options, &Options::default()).unwrap()
 }
 
 fn example_terms() -> phongfig::draw::Canvas {
@@ -73,13 +74,29 @@ fn the_example_animation_has_a_frame_per_value_and_the_same_bytes_every_run() {
         cols: Vary::parse("light[0].position=[3,4,6],[0,5,6],[-3,4,6],[0,0,7]").unwrap(),
         rows: None,
     };
-    let make = || custom::animation(&sphere_source(&path, &load), &sweep, 2, &Options::default()).unwrap();
+    let scenes = sweep.scenes(&sphere_source(&path, &load)).unwrap();
+    let make = || custom::animation(&sweep, &scenes, 2, &Options::default()).unwrap();
     let apng = make();
     assert!(apng == make(), "the animation differs between runs");
     let reader = png::Decoder::new(std::io::Cursor::new(&apng)).read_info().unwrap();
     let control = reader.info().animation_control.unwrap();
     assert_eq!((control.num_frames, control.num_plays), (4, 0));
     snapshot("sweep.png", &apng);
+}
+
+#[test]
+fn an_animation_of_a_sweep_over_the_image_size_has_equal_frames() {
+    let load = small();
+    let path = root().join("scenes/sphere.toml");
+    let sweep = Sweep { cols: Vary::parse("image.width=40,60").unwrap(), rows: None };
+    let scenes = sweep.scenes(&sphere_source(&path, &load)).unwrap();
+    let apng = custom::animation(&sweep, &scenes, 2, &Options::default()).unwrap();
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&apng)).read_info().unwrap();
+    assert_eq!(reader.info().animation_control.unwrap().num_frames, 2);
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    for _ in 0..2 {
+        reader.next_frame(&mut buf).unwrap();
+    }
 }
 
 #[test]

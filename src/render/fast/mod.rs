@@ -76,12 +76,6 @@ pub fn supports(scene: &Scene) -> bool {
     })
 }
 
-/// Whether every object is an analytic sphere (what coverage antialiasing needs).
-#[must_use]
-pub fn spheres_only(scene: &Scene) -> bool {
-    scene.objects.iter().all(|o| matches!(o.surface, Surface::Sphere(_)))
-}
-
 /// A heightfield is lit in one f32 frame at the middle of its box, so points of it are up
 /// to half its extent from the frame's origin: beyond 10⁴ units f32 would lose more than
 /// about 10⁻⁴ of a unit there, which a light that close to the surface would show.
