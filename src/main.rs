@@ -470,7 +470,10 @@ fn figure_format(path: &Path) -> Result<Format, Error> {
     output::check_targets(std::slice::from_ref(&path.to_path_buf()))?;
     let ext = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
     Format::from_name(&ext).ok_or_else(|| {
-        Error::Usage(format!("{}: a figure is written as .png, .svg or .pdf, not `{ext}`", path.display()))
+        Error::Usage(format!(
+            "{}: a figure or plot is written as .png, .svg or .pdf, not `{ext}`",
+            path.display()
+        ))
     })
 }
 
@@ -765,19 +768,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         (None, true) => None,
         (None, false) => Some(PathBuf::from("figures/speed-vs-error.png")),
     };
-    let plot_format = match &plot_path {
-        Some(p) => {
-            output::check_targets(std::slice::from_ref(p))?;
-            let ext = p.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
-            Format::from_name(&ext).ok_or_else(|| {
-                Error::Usage(format!(
-                    "{}: the plot is written as .png, .svg or .pdf, not `{ext}`",
-                    p.display()
-                ))
-            })?
-        }
-        None => Format::Png,
-    };
+    let plot_format = plot_path.as_deref().map_or(Ok(Format::Png), figure_format)?;
     let options = if args.quick { bench::BenchOptions::quick() } else { bench::BenchOptions::full() };
     let machine = bench::machine();
     // Figures first, while the process holds little else, so the peak memory is theirs.

@@ -48,8 +48,7 @@ pub fn encode_png(pixmap: &Pixmap) -> Result<Vec<u8>> {
 pub fn encode_png_with(pixmap: &Pixmap, meta: &PngMeta) -> Result<Vec<u8>> {
     let opaque = pixmap.pixels().iter().all(|p| p.alpha() == 255);
     let (data, colour) = if opaque {
-        let rgb: Vec<u8> = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        (rgb, png::ColorType::Rgb)
+        (rgb_levels(pixmap), png::ColorType::Rgb)
     } else {
         (pixmap.clone().take_demultiplied(), png::ColorType::Rgba)
     };
@@ -66,7 +65,11 @@ pub fn encode_png16(width: u32, height: u32, rgb: &[u16], meta: &PngMeta) -> Res
     write_png(width, height, png::ColorType::Rgb, png::BitDepth::Sixteen, &data, meta)
 }
 
-/// Zlib level 3 with the Sub filter (see the module docs for the measurement).
+/// The R, G, B levels of an opaque pixmap (its alpha dropped), row-major.
+pub(crate) fn rgb_levels(pixmap: &Pixmap) -> Vec<u8> {
+    pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
 fn write_png(
     width: u32,
     height: u32,
@@ -77,7 +80,23 @@ fn write_png(
 ) -> Result<Vec<u8>> {
     let fail = |e: png::EncodingError| Error::Image { path: PathBuf::from("<png>"), message: e.to_string() };
     let mut out = Vec::new();
-    let mut encoder = png::Encoder::new(&mut out, width, height);
+    let encoder = png_encoder(&mut out, (width, height), colour, depth, meta);
+    let mut writer = encoder.write_header().map_err(fail)?;
+    writer.write_image_data(data).map_err(fail)?;
+    writer.finish().map_err(fail)?;
+    Ok(out)
+}
+
+/// The encoder of every PNG written here: zlib level 3 with the Sub filter (see the module
+/// docs for the measurement) and the chunks `meta` asks for.
+pub(crate) fn png_encoder<'a>(
+    out: &'a mut Vec<u8>,
+    (width, height): (u32, u32),
+    colour: png::ColorType,
+    depth: png::BitDepth,
+    meta: &PngMeta,
+) -> png::Encoder<'a, &'a mut Vec<u8>> {
+    let mut encoder = png::Encoder::new(out, width, height);
     encoder.set_color(colour);
     encoder.set_depth(depth);
     encoder.set_compression(png::Compression::Fast);
@@ -103,10 +122,7 @@ fn write_png(
             unit: png::Unit::Meter,
         }));
     }
-    let mut writer = encoder.write_header().map_err(fail)?;
-    writer.write_image_data(data).map_err(fail)?;
-    writer.finish().map_err(fail)?;
-    Ok(out)
+    encoder
 }
 
 /// A PFM (portable float map) of linear RGB: `PF`, the size, a negative scale for

@@ -409,18 +409,14 @@ fn apng(frames: &[crate::draw::Pixmap], fps: u16) -> Result<Vec<u8>> {
     let fail = |e: png::EncodingError| Error::Image { path: "<apng>".into(), message: e.to_string() };
     let (w, h) = (frames[0].width(), frames[0].height());
     let mut out = Vec::new();
-    let mut encoder = png::Encoder::new(&mut out, w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_compression(png::Compression::Fast);
-    encoder.set_deflate_compression(png::DeflateCompression::Level(3));
-    encoder.set_filter(png::Filter::Sub);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let meta = crate::output::PngMeta::default();
+    let mut encoder =
+        crate::output::png_encoder(&mut out, (w, h), png::ColorType::Rgb, png::BitDepth::Eight, &meta);
     encoder.set_animated(frames.len() as u32, 0).map_err(fail)?;
     encoder.set_frame_delay(1, fps.max(1)).map_err(fail)?;
     let mut writer = encoder.write_header().map_err(fail)?;
     for f in frames {
-        let rgb: Vec<u8> = f.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        writer.write_image_data(&rgb).map_err(fail)?;
+        writer.write_image_data(&crate::output::rgb_levels(f)).map_err(fail)?;
     }
     writer.finish().map_err(fail)?;
     Ok(out)

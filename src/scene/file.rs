@@ -37,14 +37,7 @@ pub struct LoadOptions {
 /// scene and every file it read (the scene file first, then its heightmaps).
 pub(super) fn load(path: &Path, options: &LoadOptions) -> Result<(Scene, Vec<PathBuf>)> {
     let name = path.display().to_string();
-    let bytes = read_bounded(path, limits::MAX_SCENE_BYTES).map_err(|e| match e {
-        Bounded::Io(source) => Error::Io { path: path.to_owned(), source },
-        Bounded::TooLong => Error::Invalid {
-            file: name.clone(),
-            key: "(file)".into(),
-            message: format!("is over the limit of {} bytes", limits::MAX_SCENE_BYTES),
-        },
-    })?;
+    let bytes = read_bounded(path, limits::MAX_SCENE_BYTES).map_err(|e| e.into_error(path, &name))?;
     let base_dir = path.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
     let options = LoadOptions { base_dir: base_dir.map(Path::to_owned), ..options.clone() };
     let (scene, mut inputs) = parse_text(&bytes, &name, &options)?;
@@ -58,6 +51,20 @@ pub(crate) enum Bounded {
     Io(std::io::Error),
     /// More bytes than the limit.
     TooLong,
+}
+
+impl Bounded {
+    /// The error of a scene file `name` (read from `path`) that could not be read.
+    pub(crate) fn into_error(self, path: &Path, name: &str) -> Error {
+        match self {
+            Bounded::Io(source) => Error::Io { path: path.to_owned(), source },
+            Bounded::TooLong => Error::Invalid {
+                file: name.to_owned(),
+                key: "(file)".into(),
+                message: format!("is over the limit of {} bytes", limits::MAX_SCENE_BYTES),
+            },
+        }
+    }
 }
 
 /// At most `limit` bytes of a regular file (a FIFO, device or folder is refused before it

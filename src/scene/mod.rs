@@ -179,14 +179,8 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<(Scene, Vec<std::path::PathBuf>)> {
-        let bytes = file::read_limited(reader, crate::limits::MAX_SCENE_BYTES).map_err(|e| match e {
-            file::Bounded::Io(source) => crate::Error::Io { path: name.into(), source },
-            file::Bounded::TooLong => crate::Error::Invalid {
-                file: name.to_owned(),
-                key: "(file)".into(),
-                message: format!("is over the limit of {} bytes", crate::limits::MAX_SCENE_BYTES),
-            },
-        })?;
+        let bytes = file::read_limited(reader, crate::limits::MAX_SCENE_BYTES)
+            .map_err(|e| e.into_error(std::path::Path::new(name), name))?;
         file::parse_text(&bytes, name, options)
     }
 
