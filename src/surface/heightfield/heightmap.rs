@@ -204,6 +204,53 @@ impl Bicubic {
     }
 }
 
+impl Bicubic {
+    /// Patches along each axis: (columns, rows).
+    #[must_use]
+    pub fn cells(&self) -> (usize, usize) {
+        (self.cols, self.rows)
+    }
+
+    /// The patch (col, row) along a line through it: the coefficients of
+    /// H(s) = h(tx₀ + u_x·s, ty₀ + u_y·s), a polynomial of degree 6 in s, lowest first. The
+    /// patch is first written around (tx₀, ty₀) (a Taylor shift along each axis), then
+    /// Σ e_ab·X^a·Y^b with X = u_x·s, Y = u_y·s.
+    #[must_use]
+    pub fn along(
+        &self,
+        (col, row): (usize, usize),
+        (tx0, ty0): (f64, f64),
+        (ux, uy): (f64, f64),
+    ) -> [f64; 7] {
+        let c = &self.coefficients[row * self.cols + col];
+        // p(x₀ + X) for the cubic p = [p0, p1, p2, p3], as a cubic in X.
+        let shift = |[p0, p1, p2, p3]: [f64; 4], x0: f64| {
+            [
+                ((p3 * x0 + p2) * x0 + p1) * x0 + p0,
+                (3.0 * p3 * x0 + 2.0 * p2) * x0 + p1,
+                3.0 * p3 * x0 + p2,
+                p3,
+            ]
+        };
+        let mut e = [[0.0; 4]; 4];
+        for b in 0..4 {
+            let along_x = shift([c[b], c[4 + b], c[8 + b], c[12 + b]], tx0);
+            for (a, v) in along_x.into_iter().enumerate() {
+                e[a][b] = v;
+            }
+        }
+        let powers = |u: f64| [1.0, u, u * u, u * u * u];
+        let (px, py) = (powers(ux), powers(uy));
+        let mut h = [0.0; 7];
+        for (a, row) in e.into_iter().enumerate() {
+            for (b, v) in shift(row, ty0).into_iter().enumerate() {
+                h[a + b] += v * px[a] * py[b];
+            }
+        }
+        h
+    }
+}
+
 impl HeightMap {
     /// Bounds over grid cell (col, row) of `cell` domain units from its bicubic patch: the
     /// ranges of the Bernstein coefficients of h and of its first and second derivatives

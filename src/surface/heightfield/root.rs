@@ -34,7 +34,7 @@ pub(super) fn crossing_step(g: f64, dg: f64, m: f64) -> Option<f64> {
 /// halving whenever the interpolated point is not strictly inside or the bracket failed to
 /// halve in three steps. It stops where |g| ≤ `g_tolerance`, where two successive
 /// estimates agree to 10⁻¹³ of the ray parameter, or where the bracket is two adjacent
-/// doubles; at most 200 evaluations.
+/// doubles; at most 200 evaluations, counted in `calls`.
 #[must_use]
 pub(super) fn refine(
     g: impl Fn(f64) -> f64,
@@ -43,6 +43,7 @@ pub(super) fn refine(
     mut ga: f64,
     mut gb: f64,
     g_tolerance: f64,
+    calls: &mut u64,
 ) -> f64 {
     let tolerance = 1e-13 * a.abs().max(b.abs()).max(1.0);
     let mut kept = 0i8;
@@ -64,6 +65,7 @@ pub(super) fn refine(
             m = mid;
         }
         let gm = g(m);
+        *calls += 1;
         if gm.abs() <= g_tolerance || (m - previous).abs() <= tolerance {
             return m;
         }
@@ -81,6 +83,52 @@ pub(super) fn refine(
             }
             kept = -1;
         }
+    }
+    b
+}
+
+/// [`refine`] for a function whose slope is known too (`g` returns both): Newton's method
+/// kept inside the bracket [a, b] (halving where a step would leave it), which shrinks with
+/// every evaluation. The same stopping rules; at most 200 evaluations, counted in `calls`.
+#[must_use]
+pub(super) fn refine_with_slope(
+    g: impl Fn(f64) -> (f64, f64),
+    mut a: f64,
+    mut b: f64,
+    ga: f64,
+    gb: f64,
+    g_tolerance: f64,
+    calls: &mut u64,
+) -> f64 {
+    let tolerance = 1e-13 * a.abs().max(b.abs()).max(1.0);
+    let sign_a = ga.signum();
+    // Start where the secant crosses, or in the middle.
+    let mut t = a - ga * (b - a) / (gb - ga);
+    if !(t > a && t < b) {
+        t = 0.5 * (a + b);
+    }
+    for _ in 0..200 {
+        let (gt, dg) = g(t);
+        *calls += 1;
+        if gt.abs() <= g_tolerance {
+            return t;
+        }
+        if gt.signum() == sign_a {
+            a = t;
+        } else {
+            b = t;
+        }
+        let mut next = t - gt / dg;
+        if !(next > a && next < b) {
+            next = 0.5 * (a + b);
+            if next <= a || next >= b {
+                return b;
+            }
+        }
+        if (next - t).abs() <= tolerance {
+            return next;
+        }
+        t = next;
     }
     b
 }
@@ -123,17 +171,39 @@ mod tests {
             calls.set(calls.get() + 1);
             x * x * x - 2.0
         };
-        let root = refine(g, 0.0, 3.0, -2.0, 25.0, 0.0);
+        let root = refine(g, 0.0, 3.0, -2.0, 25.0, 0.0, &mut 0);
         let exact = 2f64.cbrt();
         // Successive estimates agreeing to 10⁻¹³ leave an error of that order at most.
         assert!((root - exact).abs() <= 1e-13 * exact, "{root} vs {exact}");
         assert!(calls.get() < 40, "{} evaluations", calls.get());
         // A root at an end of a flat-then-steep function still converges.
         let h = |x: f64| if x < 0.9 { -1e-12 } else { x - 0.9 };
-        let r = refine(h, 0.0, 1.0, -1e-12, 0.1, 0.0);
+        let r = refine(h, 0.0, 1.0, -1e-12, 0.1, 0.0, &mut 0);
         assert!((r - 0.9).abs() < 1e-12, "{r}");
         // With a tolerance on g it stops early, still inside the bracket and close to the root.
-        let r = refine(|x: f64| x * x - 2.0, 1.0, 2.0, -1.0, 2.0, 1e-13);
+        let r = refine(|x: f64| x * x - 2.0, 1.0, 2.0, -1.0, 2.0, 1e-13, &mut 0);
         assert!((r * r - 2.0).abs() <= 1e-13, "{r}");
+    }
+
+    #[test]
+    fn refine_with_slope_converges_in_a_few_steps_and_stays_in_the_bracket() {
+        let mut calls = 0;
+        let g = |x: f64| (x * x * x - 2.0, 3.0 * x * x);
+        let root = refine_with_slope(g, 0.0, 3.0, -2.0, 25.0, 0.0, &mut calls);
+        let exact = 2f64.cbrt();
+        assert!((root - exact).abs() <= 1e-13 * exact, "{root} vs {exact}");
+        assert!(calls < 15, "{calls} evaluations");
+        // Next to a triple root: (x − 1)³ − 10⁻⁹ on [0, 3] has its one root at 1 + 10⁻³, where
+        // the slope nearly vanishes and Newton from far away would overshoot; the bracket
+        // keeps every step inside.
+        let mut calls = 0;
+        let h = |x: f64| ((x - 1.0).powi(3) - 1e-9, 3.0 * (x - 1.0).powi(2));
+        let r = refine_with_slope(h, 0.0, 3.0, h(0.0).0, h(3.0).0, 1e-18, &mut calls);
+        assert!((r - 1.001).abs() < 1e-9, "{r} after {calls}");
+        assert!(calls < 100, "{calls} evaluations");
+        // Flat then steep, with a slope of 0 at the start: still converges.
+        let k = |x: f64| if x < 0.9 { (-1e-12, 0.0) } else { (x - 0.9, 1.0) };
+        let r = refine_with_slope(k, 0.0, 1.0, -1e-12, 0.1, 0.0, &mut 0);
+        assert!((r - 0.9).abs() < 1e-12, "{r}");
     }
 }

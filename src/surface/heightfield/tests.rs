@@ -18,7 +18,7 @@ fn waves() -> Heightfield {
     Heightfield::new(kind, 0.0, DVec2::splat(-2.0), DVec2::splat(2.0))
 }
 
-fn image() -> Heightfield {
+pub(super) fn image() -> Heightfield {
     let (w, h) = (9, 7);
     let samples =
         (0..w * h).map(|i| (((i % w) as f32 * 0.7).sin() * ((i / w) as f32 * 0.9).cos()).abs()).collect();
