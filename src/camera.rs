@@ -82,7 +82,17 @@ impl Camera {
     pub fn view_vector(&self, p: DVec3) -> DVec3 {
         match self.projection {
             Projection::Orthographic { .. } => -self.forward,
-            Projection::Perspective { .. } => (self.eye - p).try_normalize().unwrap_or(-self.forward),
+            Projection::Perspective { .. } => self.view_direction(p).try_normalize().unwrap_or(-self.forward),
+        }
+    }
+
+    /// [`Camera::view_vector`] before it is normalised: −forward (a unit vector already) or
+    /// eye − p (the fast path normalises eight at a time).
+    #[must_use]
+    pub fn view_direction(&self, p: DVec3) -> DVec3 {
+        match self.projection {
+            Projection::Orthographic { .. } => -self.forward,
+            Projection::Perspective { .. } => self.eye - p,
         }
     }
 

@@ -393,11 +393,18 @@ pub(crate) fn precompute(scene: &Scene, object: &Object) -> Precomputed {
     }
 }
 
-/// Phong shading's normal: the vertex normals interpolated and renormalised.
+/// Phong shading's normal: the vertex normals interpolated and renormalised (the face's
+/// normal where they cancel).
 #[must_use]
 pub(crate) fn interpolated_normal(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
-    let n: glam::DVec3 = (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum();
-    n.try_normalize().unwrap_or(poly.faces[p.face].normal)
+    interpolated_direction(poly, p).try_normalize().unwrap_or(poly.faces[p.face].normal)
+}
+
+/// [`interpolated_normal`] before it is renormalised: Σ_k b_k·N_k over the triangle's
+/// vertices (the fast path renormalises eight at a time).
+#[must_use]
+pub(crate) fn interpolated_direction(poly: &PolySphere, p: &crate::surface::Patch) -> glam::DVec3 {
+    (0..3).map(|k| p.bary[k] * poly.vertex_normal(p.vertices[k])).sum()
 }
 
 pub mod coverage;

@@ -44,6 +44,13 @@ impl V3 {
         V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
     }
 
+    /// Each lane's vector at unit length (a zero vector stays zero).
+    #[must_use]
+    pub fn normalized(&self) -> V3 {
+        let length2 = self.dot(self);
+        self.scale(length2.simd_gt(f32x8::ZERO).select(f32x8::ONE / length2.sqrt(), f32x8::ZERO))
+    }
+
     /// Each lane's vector times that lane's k.
     #[must_use]
     pub fn scale(&self, k: f32x8) -> V3 {

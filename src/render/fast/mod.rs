@@ -2,9 +2,10 @@
 //! specialised to the scene's lights and terms, rows in parallel, no allocation inside a
 //! row (but for coverage-mode edge lists).
 //!
-//! Analytic spheres are intersected in f32 lanes in their own frames (`fast/sphere.rs`).
-//! Polygonal spheres and heightfields are intersected in f64, one lane at a time, by the
-//! f64 path's own code, so the geometry is the same bit for bit; their lighting is
+//! Analytic spheres are intersected in f32 lanes in their own frames (`fast/sphere.rs`),
+//! and so are plane heightfields (`fast/plane.rs`, with the lanes f32 cannot decide left
+//! to f64). Polygonal spheres and other heightfields are intersected in f64 by the f64
+//! path's own code, so the geometry is the same bit for bit; their lighting is
 //! evaluated in f32 lanes too (`fast/traced.rs`). Lights are moved into each object's frame once
 //! per image, in f64. Work the scene does not use is skipped per 8-pixel block: no
 //! specular factor where k_s = 0, no attenuation where a1 = a2 = 0, no cone test without
@@ -15,6 +16,7 @@
 #![allow(non_snake_case)] // N, L, V, H as in the lecture.
 
 mod lanes;
+mod plane;
 mod poly;
 mod pow;
 mod shader;
@@ -32,6 +34,7 @@ use crate::scene::{Antialias, Scene};
 use crate::surface::{Hit, Ray, Surface};
 use glam::DVec3;
 use lanes::LANES;
+use plane::{PlaneF, lane_x};
 use rayon::prelude::*;
 use shader::{Shader, f3};
 use sphere::{Hit8, SphereF, orthographic_hit, perspective_hit};
@@ -109,6 +112,7 @@ struct Plan<'a> {
     scene: &'a Scene,
     camera: Camera,
     spheres: Vec<SphereF<'a>>,
+    planes: Vec<PlaneF<'a>>,
     traced: Vec<TracedF<'a>>,
     options: FastOptions,
     background: [f32; 3],
@@ -147,10 +151,17 @@ impl<'a> Plan<'a> {
             scene,
             camera,
             spheres: sphere_frames(scene, 0.5 * step[0].hypot(step[1]) * 1.0001, options),
+            planes: scene
+                .objects
+                .iter()
+                .filter_map(|o| {
+                    plane_of(o).map(|hf| PlaneF::new(scene, o, hf, options.pow, plane_height * w / h))
+                })
+                .collect(),
             traced: scene
                 .objects
                 .iter()
-                .filter(|o| !is_sphere(o))
+                .filter(|o| !is_sphere(o) && plane_of(o).is_none())
                 .map(|o| TracedF::new(scene, o, options.pow))
                 .collect(),
             options,
@@ -208,6 +219,9 @@ impl<'a> Plan<'a> {
 
     /// Adds one sample per pixel of the row.
     fn sample_row(&self, pass: Pass, acc: &mut [f32], covered: &mut [f32], mut edges: Option<&mut Vec<u32>>) {
+        // Per traced object, the face its last block ended on (none yet): left to right
+        // along the row, so the same whatever the thread count.
+        let mut hints = vec![usize::MAX; self.traced.len()];
         let u0 = pass.offset / f64::from(self.scene.image.width) - 0.5;
         let x0 = u0 * f64::from(self.scene.image.width) * self.step[0];
         let y = pass.v * f64::from(self.scene.image.height) * self.step[1];
@@ -219,9 +233,10 @@ impl<'a> Plan<'a> {
             }
             let lanes = (hi - i).min(8);
             let x_first = x0 + i as f64 * self.step[0];
-            let mut block = self.block(x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
+            let mut block =
+                self.block(pass, i, lanes, x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
             if !self.traced.is_empty() {
-                block = self.traced_block(block, pass, i, lanes);
+                block = self.traced_block(block, pass, i, lanes, &mut hints);
             }
             if let Some(BlockColour { colour, depth }) = block {
                 let hit = depth.simd_lt(f32x8::splat(f32::INFINITY));
@@ -244,7 +259,8 @@ impl<'a> Plan<'a> {
     /// or with objects other than analytic spheres).
     fn span(&self, x0: f64, y: f64) -> (usize, usize) {
         let w = self.scene.image.width as usize;
-        if !matches!(self.camera.projection, Projection::Orthographic { .. }) || !self.traced.is_empty() {
+        let only_spheres = self.traced.is_empty() && self.planes.is_empty();
+        if !matches!(self.camera.projection, Projection::Orthographic { .. }) || !only_spheres {
             return (0, w);
         }
         let margin = 2.0 * self.step[0];
@@ -264,10 +280,14 @@ impl<'a> Plan<'a> {
     }
 
     /// The colour of 8 samples at image-plane x (lanes) and y on the analytic spheres and
-    /// the mask of lanes that hit (missed lanes are 0), or `None` if all miss.
+    /// planes (the first `lanes` of the block of pixels from `first`, in `pass`) and the
+    /// mask of lanes that hit (missed lanes are 0), or `None` if all miss.
     /// In coverage mode, lanes near a silhouette are listed in `edges` instead.
     fn block(
         &self,
+        pass: Pass,
+        first: usize,
+        lanes: usize,
         x_first: f64,
         y: f64,
         mut edges: Option<(&mut Vec<u32>, u32, usize)>,
@@ -286,6 +306,22 @@ impl<'a> Plan<'a> {
             }
             any = true;
             let c = s.shader.shade(&hit.N, &hit.P, &hit.V);
+            for ch in 0..3 {
+                colour[ch] = mask.select(c[ch], colour[ch]);
+            }
+            best = mask.select(hit.depth, best);
+        }
+        for p in &self.planes {
+            let x = lane_x(x_first, self.step[0]);
+            let Some(hit) = p.hits(&self.camera, x, y as f32, lanes, &|k| self.ray(pass, first + k)) else {
+                continue;
+            };
+            let mask = hit.mask & hit.depth.simd_lt(best);
+            if mask.none() {
+                continue;
+            }
+            any = true;
+            let c = p.shader.shade(&hit.N, &hit.P, &hit.V);
             for ch in 0..3 {
                 colour[ch] = mask.select(c[ch], colour[ch]);
             }
@@ -313,6 +349,7 @@ impl<'a> Plan<'a> {
         pass: Pass,
         first: usize,
         lanes: usize,
+        hints: &mut [usize],
     ) -> Option<BlockColour> {
         let none = BlockColour { colour: [f32x8::ZERO; 3], depth: f32x8::splat(f32::INFINITY) };
         let mut b = block.unwrap_or(none);
@@ -321,7 +358,7 @@ impl<'a> Plan<'a> {
         let mut points = [LanePoint::default(); 8];
         let mut rgb = b.colour.map(|c| c.to_array());
         let rays: [Ray; 8] = std::array::from_fn(|k| self.ray(pass, first + k.min(lanes - 1)));
-        for (k, nearest) in self.nearest_traced(&rays, lanes).into_iter().enumerate() {
+        for (k, nearest) in self.nearest_traced(&rays, lanes, hints).into_iter().enumerate() {
             let Some((o, hit)) = nearest else { continue };
             if hit.t as f32 >= depth[k] {
                 continue;
@@ -371,10 +408,15 @@ impl<'a> Plan<'a> {
 
     /// Per lane, the nearest hit on a traced object (the first of equals, as on the f64
     /// path).
-    fn nearest_traced(&self, rays: &[Ray; 8], lanes: usize) -> [Option<(usize, Hit)>; 8] {
+    fn nearest_traced(
+        &self,
+        rays: &[Ray; 8],
+        lanes: usize,
+        hints: &mut [usize],
+    ) -> [Option<(usize, Hit)>; 8] {
         let mut best: [Option<(usize, Hit)>; 8] = [None; 8];
-        for (o, t) in self.traced.iter().enumerate() {
-            t.hits(rays, lanes, &mut |k, hit| {
+        for ((o, t), hint) in self.traced.iter().enumerate().zip(hints) {
+            t.hits(rays, lanes, hint, &mut |k, hit| {
                 if best[k].as_ref().is_none_or(|(_, b)| hit.t < b.t) {
                     best[k] = Some((o, hit));
                 }
@@ -426,6 +468,14 @@ fn list_edge_lanes(s: &SphereF, hit: &Hit8, list: &mut Vec<u32>, first: u32, lan
     while bits != 0 {
         list.push(first + bits.trailing_zeros());
         bits &= bits - 1;
+    }
+}
+
+/// The heightfield of an object that is a plane.
+fn plane_of(o: &crate::scene::Object) -> Option<&crate::surface::Heightfield> {
+    match &o.surface {
+        Surface::Heightfield(h) if matches!(h.kind(), crate::surface::HeightKind::Plane) => Some(h),
+        _ => None,
     }
 }
 

@@ -5,7 +5,9 @@
 //! plane faces the ray, t > 0 and every edge test clear margins from f32's error bound);
 //! otherwise it gets its own f64 intersection. A point on a front-facing face's polygon is
 //! where the ray enters the (convex) polyhedron, so each lane's face is the one the f64
-//! path finds, and flat shading gives its colour exactly.
+//! path finds, and flat shading gives its colour exactly. The face a row's last block ended
+//! on is tried first for the next block (faces span many pixels), so a block inside one
+//! face needs no f64 intersection at all.
 
 use super::lanes::V3;
 use super::shader::f3;
@@ -50,14 +52,20 @@ impl<'a> PolyLanes<'a> {
 
     /// The hits of the first `lanes` rays, as [`PolySphere::intersect`] gives them (up to
     /// f32 rounding in t, the point and the barycentric coordinates): `visit(lane, hit)`.
-    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, visit: &mut impl FnMut(usize, Hit)) {
+    /// `hint` is a face to try first (any index; one past the faces for none), and becomes
+    /// the last face found.
+    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, hint: &mut usize, visit: &mut impl FnMut(usize, Hit)) {
         let block = Block::new(rays, lanes, self.poly.sphere.center, self.poly.sphere.radius);
         let mut todo = self.candidates(&block, lanes);
+        if todo != 0 && *hint < self.faces.len() {
+            todo = self.place(*hint, &block, todo, visit);
+        }
         while todo != 0 {
             let k = todo.trailing_zeros() as usize;
             todo &= todo - 1;
             let Some(hit) = self.poly.intersect(&rays[k]) else { continue };
             if let Some(p) = hit.patch {
+                *hint = p.face;
                 todo = self.place(p.face, &block, todo, visit);
             }
             visit(k, hit);
@@ -216,7 +224,9 @@ mod tests {
                     Ray { origin: eye, dir: d.normalize() }
                 });
                 let mut got = [None; 8];
-                lanes.hits(&rays, 8, &mut |k, hit| got[k] = Some(hit));
+                // A hint of a face elsewhere on the sphere must change nothing but the work.
+                let mut hint = (i as usize * 7919) % (poly.faces.len() + 1);
+                lanes.hits(&rays, 8, &mut hint, &mut |k, hit| got[k] = Some(hit));
                 for (l, ray) in rays.iter().enumerate() {
                     let want = poly.intersect(ray);
                     match (got[l], want) {

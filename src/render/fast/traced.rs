@@ -10,7 +10,7 @@ use super::pow::PowMethod;
 use super::shader::{Shader, f3};
 use crate::camera::Camera;
 use crate::lighting::Rgb;
-use crate::render::{Precomputed, interpolated_normal, precompute};
+use crate::render::{Precomputed, interpolated_direction, precompute};
 use crate::scene::{Object, Scene};
 use crate::surface::{Heightfield, Hit, PolySphere, Ray, Surface};
 use glam::DVec3;
@@ -35,7 +35,8 @@ enum Colouring<'a> {
     Pixels { shader: Shader, origin: DVec3, poly: Option<&'a PolySphere> },
 }
 
-/// What the shading stage needs of one lane's hit, in the object's frame.
+/// What the shading stage needs of one lane's hit, in the object's frame: N and V not yet
+/// normalised (the stage normalises eight at a time).
 #[derive(Clone, Copy, Default)]
 pub(super) struct LanePoint {
     pub N: [f32; 3],
@@ -74,10 +75,11 @@ impl<'a> TracedF<'a> {
     }
 
     /// The first hits with t > 0 of the first `lanes` rays, as on the f64 path (a
-    /// polygonal sphere's a block at a time, [`PolyLanes::hits`]): `visit(lane, hit)`.
-    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, visit: &mut impl FnMut(usize, Hit)) {
+    /// polygonal sphere's a block at a time, [`PolyLanes::hits`], starting with the face
+    /// `hint`): `visit(lane, hit)`.
+    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, hint: &mut usize, visit: &mut impl FnMut(usize, Hit)) {
         match &self.lanes {
-            Some(poly) => poly.hits(rays, lanes, visit),
+            Some(poly) => poly.hits(rays, lanes, hint, visit),
             None => {
                 for (k, ray) in rays.iter().enumerate().take(lanes) {
                     if let Some(hit) = self.surface.intersect(ray) {
@@ -100,10 +102,14 @@ impl<'a> TracedF<'a> {
             }
             (Colouring::Pixels { origin, poly, .. }, _) => {
                 let N = match (poly, patch) {
-                    (Some(poly), Some(p)) => interpolated_normal(poly, p),
+                    (Some(poly), Some(p)) => {
+                        let n = interpolated_direction(poly, p);
+                        // Where the vertex normals cancel, the face's (as on the f64 path).
+                        if n.length_squared() > 1e-12 { n } else { poly.faces[p.face].normal }
+                    }
                     _ => hit.normal,
                 };
-                let V = camera.view_vector(hit.point);
+                let V = camera.view_direction(hit.point);
                 LaneColour::Shade(LanePoint { N: f3(N), P: f3(hit.point - *origin), V: f3(V) })
             }
             _ => LaneColour::Done([0.0; 3]),
@@ -122,7 +128,7 @@ impl<'a> TracedF<'a> {
             }
             V3::from_lanes(&v)
         };
-        shader.shade(&lanes(|p| p.N), &lanes(|p| p.P), &lanes(|p| p.V))
+        shader.shade(&lanes(|p| p.N).normalized(), &lanes(|p| p.P), &lanes(|p| p.V).normalized())
     }
 }
 

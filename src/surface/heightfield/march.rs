@@ -158,7 +158,8 @@ impl CellPoly {
         let mut end = 0.0;
         for (i, weights) in TO_BERNSTEIN_6.iter().enumerate() {
             let b: f64 = weights.iter().zip(&scaled).take(i + 1).map(|(w, c)| w * c).sum();
-            if !(b * sign > margin) {
+            let beyond = b * sign;
+            if beyond.is_nan() || beyond <= margin {
                 return None;
             }
             end = b;

@@ -1,0 +1,188 @@
+//! Plane heightfields (z = base over a rectangle) in f32 lanes, as analytic spheres are:
+//! in a frame at the rectangle's centre with the camera's axes (right, up, back), the hit
+//! t = −(n·o)/(n·d) and P = o + t·d for eight rays at once. Where f32 could decide
+//! differently from the f64 path — a hit within a rounding margin of the rectangle's edge
+//! or of t = 0, or a plane seen nearly edge-on — the lane is intersected in f64 by the
+//! f64 path's own code instead, so every lane hits or misses as it does there.
+#![allow(non_snake_case)] // N, P, V as in the lecture.
+
+use super::lanes::{LANES, V3};
+use super::shader::{Shader, f3};
+use super::traced::frame_origin;
+use crate::camera::{Camera, Projection};
+use crate::scene::{Object, Scene};
+use crate::surface::{Heightfield, Ray};
+use glam::DVec3;
+use wide::f32x8;
+
+use super::PowMethod;
+
+/// f32's unit roundoff.
+const EPS: f32 = f32::EPSILON * 0.5;
+/// Margins in units of EPS × the block's scale: a generous bound of the rounding in t,
+/// P = o + t·d and the edge tests.
+const MARGIN: f32 = 64.0;
+/// Planes seen more grazingly than this (|n·d|) are left to f64.
+const MIN_FACING: f32 = 1e-3;
+
+/// A plane heightfield in its frame, with the lights moved into it.
+pub(super) struct PlaneF<'a> {
+    pub shader: Shader,
+    /// The surface, for lanes left to f64.
+    surface: &'a Heightfield,
+    /// The frame's origin (the rectangle's centre on the plane), world.
+    origin: DVec3,
+    /// World +z (the plane's normal) in camera axes.
+    n: [f32; 3],
+    /// World x and y axes in camera axes (to place a hit on the rectangle).
+    x_axis: [f32; 3],
+    y_axis: [f32; 3],
+    /// Half the rectangle's sides.
+    half: [f32; 2],
+    /// The eye relative to the origin, in camera axes.
+    eye: [f32; 3],
+    /// Positions in a block are at most about this large (for the margins).
+    scale: f32,
+    /// World vector → camera axes.
+    right: DVec3,
+    up: DVec3,
+    back: DVec3,
+}
+
+/// What eight lanes of a plane saw: which lanes hit, their depth and shading inputs.
+pub(super) struct PlaneHit8 {
+    pub mask: f32x8,
+    pub depth: f32x8,
+    pub N: V3,
+    pub P: V3,
+    pub V: V3,
+}
+
+impl<'a> PlaneF<'a> {
+    /// The plane of `object` (a heightfield of kind plane) in `scene`, whose image plane
+    /// is `plane_size` across (world units, or tan units in perspective) at most.
+    pub fn new(
+        scene: &Scene,
+        object: &'a Object,
+        surface: &'a Heightfield,
+        pow: PowMethod,
+        plane_size: f64,
+    ) -> Self {
+        let camera = scene.camera;
+        let (right, up, back) = (camera.right, camera.up, -camera.forward);
+        let axes = |v: DVec3| DVec3::new(v.dot(right), v.dot(up), v.dot(back));
+        let origin = frame_origin(&object.surface);
+        let half = 0.5 * (surface.max() - surface.min());
+        let eye = axes(camera.eye - origin);
+        let scale = eye.length() + half.length() + plane_size;
+        PlaneF {
+            shader: Shader::new(scene, &axes, origin, &object.material, pow),
+            surface,
+            origin,
+            n: f3(axes(DVec3::Z)),
+            x_axis: f3(axes(DVec3::X)),
+            y_axis: f3(axes(DVec3::Y)),
+            half: [half.x as f32, half.y as f32],
+            eye: f3(eye),
+            scale: scale as f32,
+            right,
+            up,
+            back,
+        }
+    }
+
+    /// Eight rays at image-plane x (lanes) and y, in camera axes: orthographic from the
+    /// image plane along −back, perspective from the eye through (x, y, −1).
+    fn rays(&self, camera: &Camera, x: f32x8, y: f32) -> (V3, V3) {
+        let e = V3::splat(self.eye);
+        match camera.projection {
+            Projection::Orthographic { .. } => {
+                let o = V3 { x: e.x + x, y: e.y + f32x8::splat(y), z: e.z };
+                (o, V3::splat([0.0, 0.0, -1.0]))
+            }
+            Projection::Perspective { .. } => {
+                let y = f32x8::splat(y);
+                let inv = f32x8::ONE / (x * x + y * y + f32x8::ONE).sqrt();
+                (e, V3 { x: x * inv, y: y * inv, z: -inv })
+            }
+        }
+    }
+
+    /// The plane's hits of a block of samples at image-plane x (lanes) and y; lanes left
+    /// to f64 are intersected with `ray(lane)` ([`Heightfield::intersect`]). `None` if no
+    /// lane hits.
+    pub fn hits(
+        &self,
+        camera: &Camera,
+        x: f32x8,
+        y: f32,
+        lanes: usize,
+        ray: &impl Fn(usize) -> Ray,
+    ) -> Option<PlaneHit8> {
+        let (o, d) = self.rays(camera, x, y);
+        let n = V3::splat(self.n);
+        let denom = n.dot(&d);
+        let t = -n.dot(&o) / denom;
+        let P = o.add(&d.scale(t));
+        let (px, py) = (V3::splat(self.x_axis).dot(&P), V3::splat(self.y_axis).dot(&P));
+        let (hx, hy) = (f32x8::splat(self.half[0]), f32x8::splat(self.half[1]));
+        // Rounding of t grows as the plane turns edge-on: the margin grows with 1/|n·d|.
+        let slack = f32x8::splat(MARGIN * EPS * self.scale) * (f32x8::ONE + f32x8::ONE / denom.abs());
+        let inside_x = hx - px.abs();
+        let inside_y = hy - py.abs();
+        let hit = t.simd_gt(f32x8::ZERO) & inside_x.simd_ge(f32x8::ZERO) & inside_y.simd_ge(f32x8::ZERO);
+        let sure = denom.abs().simd_ge(f32x8::splat(MIN_FACING))
+            & (t.abs().simd_gt(slack))
+            & (inside_x.abs().simd_gt(slack))
+            & (inside_y.abs().simd_gt(slack));
+        let used = (1u32 << lanes) - 1;
+        let mut doubtful = !sure.to_bitmask() & used;
+        let mut mask = (hit & sure).to_bitmask() & used;
+        let V = d.scale(f32x8::splat(-1.0));
+        if doubtful == 0 {
+            return (mask != 0).then(|| PlaneHit8 { mask: bits(mask), depth: t, N: n, P, V });
+        }
+        // The doubtful lanes, as the f64 path decides them.
+        let (mut depth, mut Pv, mut Vv) = (t.to_array(), lanes_of(&P), lanes_of(&V));
+        while doubtful != 0 {
+            let k = doubtful.trailing_zeros() as usize;
+            doubtful &= doubtful - 1;
+            let r = ray(k);
+            let Some(h) = self.surface.intersect(&r) else { continue };
+            mask |= 1 << k;
+            depth[k] = h.t as f32;
+            let (p, v) = (self.axes(h.point - self.origin), self.axes(camera.view_vector(h.point)));
+            for axis in 0..3 {
+                (Pv[axis][k], Vv[axis][k]) = (p[axis], v[axis]);
+            }
+        }
+        (mask != 0).then(|| PlaneHit8 {
+            mask: bits(mask),
+            depth: f32x8::new(depth),
+            N: n,
+            P: V3::from_lanes(&Pv),
+            V: V3::from_lanes(&Vv),
+        })
+    }
+
+    /// A world vector in camera axes, as f32.
+    fn axes(&self, v: DVec3) -> [f32; 3] {
+        f3(DVec3::new(v.dot(self.right), v.dot(self.up), v.dot(self.back)))
+    }
+}
+
+/// The lanes of a bit mask as an f32x8 mask (all bits set where set).
+fn bits(mask: u32) -> f32x8 {
+    let on = f32::from_bits(u32::MAX);
+    f32x8::new(std::array::from_fn(|k| if mask & (1 << k) != 0 { on } else { 0.0 }))
+}
+
+/// A V3's lanes as arrays, per axis.
+fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
+    [v.x.to_array(), v.y.to_array(), v.z.to_array()]
+}
+
+/// x of the eight lanes of a block starting at image-plane `x_first`, `step` apart.
+pub(super) fn lane_x(x_first: f64, step: f64) -> f32x8 {
+    f32x8::splat(x_first as f32) + LANES * f32x8::splat(step as f32)
+}
