@@ -186,3 +186,118 @@ fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
 pub(super) fn lane_x(x_first: f64, step: f64) -> f32x8 {
     f32x8::splat(x_first as f32) + LANES * f32x8::splat(step as f32)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lighting::Material;
+    use crate::scene::{ImageSettings, Shading};
+    use crate::surface::{HeightKind, Surface};
+    use glam::DVec2;
+    use std::cell::Cell;
+
+    /// A scene of one plane heightfield over [−2, 1.5] × [−1.5, 2] at z = 0.25, seen from
+    /// `elevation` degrees.
+    fn scene(elevation: f64, projection: Projection) -> Scene {
+        let e = elevation.to_radians();
+        let eye = DVec3::new(0.7, -6.0 * e.cos(), 0.25 + 6.0 * e.sin());
+        let camera = Camera::look_at(eye, DVec3::new(0.3, 0.0, 0.25), DVec3::Z, projection).unwrap();
+        let hf = Heightfield::new(HeightKind::Plane, 0.25, DVec2::new(-2.0, -1.5), DVec2::new(1.5, 2.0));
+        let object = Object {
+            surface: Surface::Heightfield(hf),
+            material: Material::default(),
+            shading: Shading::Phong,
+        };
+        Scene {
+            model: crate::lighting::SpecularModel::BlinnPhong,
+            ambient: DVec3::ZERO,
+            background: DVec3::ZERO,
+            image: ImageSettings::default(),
+            camera,
+            objects: vec![object],
+            lights: Vec::new(),
+        }
+    }
+
+    /// Checks one block of 8 rays at image-plane x_first + k·step, y: every lane hits or
+    /// misses as the f64 path's intersection does, at its t to f32 rounding. Returns how
+    /// many lanes went to f64.
+    fn check_block(
+        plane: &PlaneF,
+        camera: &Camera,
+        hf: &Heightfield,
+        x_first: f64,
+        step: f64,
+        y: f64,
+    ) -> usize {
+        let h = camera.projection.plane_height();
+        let ray = |k: usize| camera.ray((x_first + k as f64 * step) / h, y / h, 1.0);
+        let in_f64 = Cell::new(0);
+        let counted = |k: usize| {
+            in_f64.set(in_f64.get() + 1);
+            ray(k)
+        };
+        let x = f32x8::new(std::array::from_fn(|k| (x_first + k as f64 * step) as f32));
+        let got = plane.hits(camera, x, y as f32, 8, &counted);
+        let (mask, depth) = got.map_or((0, [0.0; 8]), |g| (g.mask.to_bitmask(), g.depth.to_array()));
+        for k in 0..8 {
+            let want = hf.intersect(&ray(k));
+            assert_eq!(mask & (1 << k) != 0, want.is_some(), "x {x_first} + {k}·{step}, y {y}");
+            if let Some(w) = want {
+                let t = f64::from(depth[k]);
+                assert!((t - w.t).abs() <= 1e-4 * w.t, "t {t} vs {}", w.t);
+            }
+        }
+        in_f64.get()
+    }
+
+    /// Blocks over the whole view, and blocks of rays a few f32 ulps apart straddling the
+    /// rectangle's edges, under both projections and down to grazing views: every lane hits
+    /// or misses as on the f64 path, and lanes go to f64 only near an edge or the horizon.
+    #[test]
+    fn lanes_hit_and_miss_as_the_f64_path_does() {
+        let (mut lanes, mut in_f64, mut at_edges) = (0, 0, 0);
+        for (elevation, projection) in [
+            (50.0, Projection::Perspective { fov_y: 0.9 }),
+            (3.0, Projection::Perspective { fov_y: 0.6 }),
+            (0.3, Projection::Perspective { fov_y: 0.6 }),
+            (35.0, Projection::Orthographic { view_height: 5.0 }),
+            (2.0, Projection::Orthographic { view_height: 3.0 }),
+        ] {
+            let scene = scene(elevation, projection);
+            let Surface::Heightfield(hf) = &scene.objects[0].surface else { unreachable!() };
+            let camera = scene.camera;
+            let h = projection.plane_height();
+            let plane = PlaneF::new(&scene, &scene.objects[0], hf, PowMethod::Fast, h);
+            let step = h / 640.0;
+            for j in 0..240 {
+                let y = h * (0.5 - (f64::from(j) + 0.5) / 240.0);
+                for b in 0..80 {
+                    let x_first = h * ((f64::from(b) * 8.0 + 0.5) / 640.0 - 0.5);
+                    in_f64 += check_block(&plane, &camera, hf, x_first, step, y);
+                    lanes += 8;
+                }
+            }
+            // Points on the four edges, seen through lanes 10⁻⁷ of the view apart.
+            for i in 0..200 {
+                let s = f64::from(i) / 199.0;
+                let edges = [
+                    (-2.0, -1.5 + 3.5 * s),
+                    (1.5, -1.5 + 3.5 * s),
+                    (-2.0 + 3.5 * s, -1.5),
+                    (-2.0 + 3.5 * s, 2.0),
+                ];
+                for (ex, ey) in edges {
+                    let p = DVec3::new(ex, ey, 0.25);
+                    let Some(px) = camera.project(p, 1000.0, 1000.0) else { continue };
+                    let (x, y) = (h * (px.x / 1000.0 - 0.5), h * (0.5 - px.y / 1000.0));
+                    let fine = 1e-7 * h;
+                    check_block(&plane, &camera, hf, x - 3.5 * fine, fine, y);
+                    at_edges += 1;
+                }
+            }
+        }
+        assert!(lanes > 300_000 && at_edges > 1000, "{lanes} lanes, {at_edges} edge blocks");
+        assert!(in_f64 * 20 < lanes, "{in_f64} of {lanes} lanes in f64");
+    }
+}
