@@ -240,11 +240,11 @@ mod tests {
         let x = f32x8::new(std::array::from_fn(|k| (x_first + k as f64 * step) as f32));
         let got = plane.hits(camera, x, y as f32, 8, &counted);
         let (mask, depth) = got.map_or((0, [0.0; 8]), |g| (g.mask.to_bitmask(), g.depth.to_array()));
-        for k in 0..8 {
+        for (k, &depth) in depth.iter().enumerate() {
             let want = hf.intersect(&ray(k));
             assert_eq!(mask & (1 << k) != 0, want.is_some(), "x {x_first} + {k}·{step}, y {y}");
             if let Some(w) = want {
-                let t = f64::from(depth[k]);
+                let t = f64::from(depth);
                 assert!((t - w.t).abs() <= 1e-4 * w.t, "t {t} vs {}", w.t);
             }
         }
