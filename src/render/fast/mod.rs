@@ -31,7 +31,7 @@ use crate::color::{Encoding, encode_channel, srgb_lut};
 use crate::lighting::Material;
 use crate::limits::work::Meter;
 use crate::scene::{Antialias, Scene};
-use crate::surface::{Hit, Ray, Surface};
+use crate::surface::{Ray, Surface};
 use glam::DVec3;
 use lanes::LANES;
 use plane::{PlaneF, lane_x};
@@ -353,21 +353,29 @@ impl<'a> Plan<'a> {
     ) -> Option<BlockColour> {
         let none = BlockColour { colour: [f32x8::ZERO; 3], depth: f32x8::splat(f32::INFINITY) };
         let mut b = block.unwrap_or(none);
-        let mut depth = b.depth.to_array();
+        // The analytic objects' depths, and per lane the nearest traced hit so far (the first
+        // of equals, as on the f64 path) where it is nearer than those.
+        let analytic = b.depth.to_array();
+        let mut depth = analytic;
+        let mut nearest = [f64::INFINITY; 8];
         let mut owner = [usize::MAX; 8];
         let mut points = [LanePoint::default(); 8];
         let mut rgb = b.colour.map(|c| c.to_array());
         let rays: [Ray; 8] = std::array::from_fn(|k| self.ray(pass, first + k.min(lanes - 1)));
-        for (k, nearest) in self.nearest_traced(&rays, lanes, hints).into_iter().enumerate() {
-            let Some((o, hit)) = nearest else { continue };
-            if hit.t as f32 >= depth[k] {
-                continue;
-            }
-            depth[k] = hit.t as f32;
-            match self.traced[o].colour(&hit, &self.camera) {
-                LaneColour::Done(c) => (rgb[0][k], rgb[1][k], rgb[2][k]) = (c[0], c[1], c[2]),
-                LaneColour::Shade(p) => (owner[k], points[k]) = (o, p),
-            }
+        for ((o, traced), hint) in self.traced.iter().enumerate().zip(hints) {
+            traced.hits(&rays, lanes, hint, &mut |k, hit| {
+                if hit.t >= nearest[k] || hit.t as f32 >= analytic[k] {
+                    return;
+                }
+                (nearest[k], depth[k]) = (hit.t, hit.t as f32);
+                match traced.colour(&hit, &self.camera) {
+                    LaneColour::Done(c) => {
+                        (rgb[0][k], rgb[1][k], rgb[2][k]) = (c[0], c[1], c[2]);
+                        owner[k] = usize::MAX;
+                    }
+                    LaneColour::Shade(p) => (owner[k], points[k]) = (o, p),
+                }
+            });
         }
         self.shade_owned(&owner, &points, &mut rgb);
         b.colour = rgb.map(f32x8::new);
@@ -404,25 +412,6 @@ impl<'a> Plan<'a> {
                 Ray { origin: cam.eye, dir: d.normalize() }
             }
         }
-    }
-
-    /// Per lane, the nearest hit on a traced object (the first of equals, as on the f64
-    /// path).
-    fn nearest_traced(
-        &self,
-        rays: &[Ray; 8],
-        lanes: usize,
-        hints: &mut [usize],
-    ) -> [Option<(usize, Hit)>; 8] {
-        let mut best: [Option<(usize, Hit)>; 8] = [None; 8];
-        for ((o, t), hint) in self.traced.iter().enumerate().zip(hints) {
-            t.hits(rays, lanes, hint, &mut |k, hit| {
-                if best[k].as_ref().is_none_or(|(_, b)| hit.t < b.t) {
-                    best[k] = Some((o, hit));
-                }
-            });
-        }
-        best
     }
 
     /// Adds the background's share, clamps and encodes a row; pixels no sample hit are the
