@@ -168,3 +168,29 @@ fn no_holes_in_a_plane_seen_at_half_a_degree() {
     }
     assert!(inside > 300, "{inside}");
 }
+
+/// A plane seen from far away through a narrow field of view (the same view from 10 to
+/// 10⁶ units, where f32 positions relative to the plane lose digits; beyond 100
+/// half-diagonals the plane is traced in f64), from 2° to 60° above it, under a point
+/// light 0.2 above the surface and a sharp highlight: within one level.
+#[test]
+fn a_plane_seen_from_far_away_within_one_level_of_the_f64_path() {
+    for distance in [10.0, 100.0, 1000.0, 1e4, 1e5, 1e6] {
+        for elevation in [2.0f64, 15.0, 60.0] {
+            let mut scene =
+                grazing_scene(HeightKind::Plane, elevation, Projection::Perspective { fov_y: 0.6 });
+            let e = elevation.to_radians();
+            let target = DVec3::new(0.0, 0.0, 0.1);
+            let eye = target + distance * DVec3::new(0.0, -e.cos(), e.sin());
+            let fov_y = 2.0 * (0.3f64.tan() * 6.0 / distance).atan();
+            scene.camera = Camera::look_at(eye, target, DVec3::Z, Projection::Perspective { fov_y }).unwrap();
+            scene.lights[1].emitter = Emitter::Point {
+                position: DVec3::new(0.3, 0.4, 0.2),
+                attenuation: Attenuation { a0: 0.2, a1: 0.0, a2: 4.0 },
+            };
+            scene.objects[0].material.alpha = 400.0;
+            let (max, n) = fast_vs_f64(&scene);
+            assert!(max <= 1, "{distance} away at {elevation}°: {max} levels, {n} pixels");
+        }
+    }
+}

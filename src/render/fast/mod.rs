@@ -155,13 +155,14 @@ impl<'a> Plan<'a> {
                 .objects
                 .iter()
                 .filter_map(|o| {
-                    plane_of(o).map(|hf| PlaneF::new(scene, o, hf, options.pow, plane_height * w / h))
+                    plane_in_lanes(&camera, o)
+                        .map(|hf| PlaneF::new(scene, o, hf, options.pow, plane_height * w / h))
                 })
                 .collect(),
             traced: scene
                 .objects
                 .iter()
-                .filter(|o| !is_sphere(o) && plane_of(o).is_none())
+                .filter(|o| !is_sphere(o) && plane_in_lanes(&camera, o).is_none())
                 .map(|o| TracedF::new(scene, o, options.pow))
                 .collect(),
             options,
@@ -460,10 +461,18 @@ fn list_edge_lanes(s: &SphereF, hit: &Hit8, list: &mut Vec<u32>, first: u32, lan
     }
 }
 
-/// The heightfield of an object that is a plane.
-fn plane_of(o: &crate::scene::Object) -> Option<&crate::surface::Heightfield> {
+/// The heightfield of an object that is a plane near enough the eye for f32 lanes
+/// ([`plane::near_enough`]); other planes are traced in f64.
+fn plane_in_lanes<'o>(
+    camera: &Camera,
+    o: &'o crate::scene::Object,
+) -> Option<&'o crate::surface::Heightfield> {
     match &o.surface {
-        Surface::Heightfield(h) if matches!(h.kind(), crate::surface::HeightKind::Plane) => Some(h),
+        Surface::Heightfield(h)
+            if matches!(h.kind(), crate::surface::HeightKind::Plane) && plane::near_enough(camera, h) =>
+        {
+            Some(h)
+        }
         _ => None,
     }
 }

@@ -24,6 +24,19 @@ const EPS: f32 = f32::EPSILON * 0.5;
 const MARGIN: f32 = 64.0;
 /// Planes seen more grazingly than this (|n·d|) are left to f64.
 const MIN_FACING: f32 = 1e-3;
+/// Planes whose centre is farther from the eye than this many half-diagonals are traced in
+/// f64: a hit's position in f32 is only good to about ε·|eye − centre|/|n·d| there, which
+/// at 3·10⁴ half-diagonals shows as a second level under a close light (the test
+/// `a_plane_seen_from_far_away_within_one_level_of_the_f64_path`).
+const NEAR: f64 = 100.0;
+
+/// Whether the plane heightfield `hf` is near enough the eye to be intersected in lanes.
+#[must_use]
+pub(super) fn near_enough(camera: &Camera, hf: &Heightfield) -> bool {
+    let half = 0.5 * (hf.max() - hf.min());
+    let centre = (0.5 * (hf.min() + hf.max())).extend(hf.base());
+    (camera.eye - centre).length() <= NEAR * half.length()
+}
 
 /// A plane heightfield in its frame, with the lights moved into it.
 pub(super) struct PlaneF<'a> {
@@ -249,6 +262,22 @@ mod tests {
             }
         }
         in_f64.get()
+    }
+
+    /// Planes go to lanes when the eye is within 100 half-diagonals of their centre.
+    #[test]
+    fn near_planes_go_to_lanes_and_far_ones_to_f64() {
+        let at = |distance: f64| {
+            let s = scene(30.0, Projection::Perspective { fov_y: 0.5 });
+            let Surface::Heightfield(hf) = &s.objects[0].surface else { unreachable!() };
+            // The centre is (−0.25, 0.25, 0.25), the half-diagonal √(1.75² · 2) ≈ 2.47.
+            let eye = DVec3::new(-0.25, 0.25, 0.25) + distance * DVec3::new(0.0, -0.6, 0.8);
+            let camera =
+                Camera::look_at(eye, DVec3::new(-0.25, 0.25, 0.25), DVec3::Z, s.camera.projection).unwrap();
+            near_enough(&camera, hf)
+        };
+        assert!(at(10.0) && at(247.0));
+        assert!(!at(248.0) && !at(1e5));
     }
 
     /// Blocks over the whole view, and blocks of rays a few f32 ulps apart straddling the

@@ -22,7 +22,11 @@
 //!
 //! Waves and heightmaps get such a grid too: a wave's bounds are exact on a cell (its
 //! argument spans an interval there), a heightmap's come from the samples a cell's
-//! Catmull-Rom patch interpolates ([`heightmap`]). The module is split by concept:
+//! Catmull-Rom patch interpolates ([`heightmap`]). Where a heightmap's cells are its
+//! patches, f along the ray through a patch is a polynomial of degree 6, written down once
+//! per patch: a patch whose Bernstein coefficients all keep the sign f had is passed
+//! without an evaluation, and the march and the refinement (Newton inside the bracket) in
+//! the others evaluate the polynomial instead of the patch. The module is split by concept:
 //! [`bounds`] (global and per-cell), [`march`] (the walk and the steps), [`root`] (1-D
 //! root finding), [`heightmap`] (the interpolant).
 
