@@ -1,6 +1,6 @@
 //! The fast path: the same model in f32, eight pixels at a time (`wide::f32x8`),
-//! specialised to the scene's lights and terms, rows in parallel, no allocation inside a
-//! row (but for coverage-mode edge lists).
+//! specialised to the scene's lights and terms, rows in parallel, a few buffers per row
+//! and no allocation per block (but for coverage-mode edge lists).
 //!
 //! Analytic spheres are intersected in f32 lanes in their own frames (`fast/sphere.rs`),
 //! and so are plane heightfields (`fast/plane.rs`, with the lanes f32 cannot decide left
@@ -132,6 +132,14 @@ struct Pass {
     weight: f32,
 }
 
+/// A row's buffers: linear colour and covered share per pixel (accumulated over the passes),
+/// and per traced object the face its last block ended on ([`traced::TracedF::hits`]).
+struct Buffers<'r> {
+    acc: &'r mut [f32],
+    covered: &'r mut [f32],
+    hints: &'r mut [usize],
+}
+
 /// What a block of 8 samples saw: colours, and depths (∞ where a lane hit nothing).
 struct BlockColour {
     colour: [f32x8; 3],
@@ -182,13 +190,16 @@ impl<'a> Plan<'a> {
         // The share of each pixel's samples that hit an object; the rest is background.
         let mut covered = vec![0f32; w];
         let mut edges: Vec<u32> = Vec::new();
+        // Per traced object, the face its last block ended on.
+        let mut hints = vec![usize::MAX; self.traced.len()];
         let coverage = s.antialias == Antialias::Coverage;
         let weight = 1.0 / (n * n) as f32;
         for l in 0..n {
             let v = 0.5 - (f64::from(j) + (f64::from(l) + 0.5) / f64::from(n)) / f64::from(s.height);
             for k in 0..n {
                 let pass = Pass { offset: (f64::from(k) + 0.5) / f64::from(n), v, weight };
-                self.sample_row(pass, &mut acc, &mut covered, coverage.then_some(&mut edges));
+                let buffers = Buffers { acc: &mut acc, covered: &mut covered, hints: &mut hints };
+                self.sample_row(pass, buffers, coverage.then_some(&mut edges));
             }
         }
         if coverage {
@@ -219,10 +230,11 @@ impl<'a> Plan<'a> {
     }
 
     /// Adds one sample per pixel of the row.
-    fn sample_row(&self, pass: Pass, acc: &mut [f32], covered: &mut [f32], mut edges: Option<&mut Vec<u32>>) {
-        // Per traced object, the face its last block ended on (none yet): left to right
-        // along the row, so the same whatever the thread count.
-        let mut hints = vec![usize::MAX; self.traced.len()];
+    fn sample_row(&self, pass: Pass, buffers: Buffers, mut edges: Option<&mut Vec<u32>>) {
+        let Buffers { acc, covered, hints } = buffers;
+        // No face yet: blocks go left to right along the row, so the hints are the same
+        // whatever the thread count.
+        hints.fill(usize::MAX);
         let u0 = pass.offset / f64::from(self.scene.image.width) - 0.5;
         let x0 = u0 * f64::from(self.scene.image.width) * self.step[0];
         let y = pass.v * f64::from(self.scene.image.height) * self.step[1];
@@ -237,7 +249,7 @@ impl<'a> Plan<'a> {
             let mut block =
                 self.block(pass, i, lanes, x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
             if !self.traced.is_empty() {
-                block = self.traced_block(block, pass, i, lanes, &mut hints);
+                block = self.traced_block(block, pass, i, lanes, hints);
             }
             if let Some(BlockColour { colour, depth }) = block {
                 let hit = depth.simd_lt(f32x8::splat(f32::INFINITY));
