@@ -313,32 +313,14 @@ impl<'a> Plan<'a> {
             if let Some((list, first, lanes)) = edges.as_mut() {
                 list_edge_lanes(s, &hit, list, *first, *lanes);
             }
-            let mask = hit.mask & hit.depth.simd_lt(best);
-            if mask.none() {
-                continue;
-            }
-            any = true;
-            let c = s.shader.shade(&hit.N, &hit.P, &hit.V);
-            for ch in 0..3 {
-                colour[ch] = mask.select(c[ch], colour[ch]);
-            }
-            best = mask.select(hit.depth, best);
+            any |= nearer_take_colour(&s.shader, &hit, &mut colour, &mut best);
         }
         for p in &self.planes {
             let x = lane_x(x_first, self.step[0]);
             let Some(hit) = p.hits(&self.camera, x, y as f32, lanes, &|k| self.ray(pass, first + k)) else {
                 continue;
             };
-            let mask = hit.mask & hit.depth.simd_lt(best);
-            if mask.none() {
-                continue;
-            }
-            any = true;
-            let c = p.shader.shade(&hit.N, &hit.P, &hit.V);
-            for ch in 0..3 {
-                colour[ch] = mask.select(c[ch], colour[ch]);
-            }
-            best = mask.select(hit.depth, best);
+            any |= nearer_take_colour(&p.shader, &hit, &mut colour, &mut best);
         }
         any.then_some(BlockColour { colour, depth: best })
     }
@@ -460,6 +442,21 @@ impl<'a> Plan<'a> {
             px[3] = 255;
         }
     }
+}
+
+/// The lanes of `hit` nearer than `best` take `shader`'s colour there and their depth;
+/// whether any did.
+fn nearer_take_colour(shader: &Shader, hit: &Hit8, colour: &mut [f32x8; 3], best: &mut f32x8) -> bool {
+    let mask = hit.mask & hit.depth.simd_lt(*best);
+    if mask.none() {
+        return false;
+    }
+    let c = shader.shade(&hit.N, &hit.P, &hit.V);
+    for ch in 0..3 {
+        colour[ch] = mask.select(c[ch], colour[ch]);
+    }
+    *best = mask.select(hit.depth, *best);
+    true
 }
 
 /// Coverage mode: lists the lanes of a block within half a pixel diagonal of a sphere's

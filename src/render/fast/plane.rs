@@ -8,6 +8,7 @@
 
 use super::lanes::{LANES, V3};
 use super::shader::{Shader, f3};
+use super::sphere::Hit8;
 use super::traced::frame_origin;
 use crate::camera::{Camera, Projection};
 use crate::scene::{Object, Scene};
@@ -60,15 +61,6 @@ pub(super) struct PlaneF<'a> {
     right: DVec3,
     up: DVec3,
     back: DVec3,
-}
-
-/// What eight lanes of a plane saw: which lanes hit, their depth and shading inputs.
-pub(super) struct PlaneHit8 {
-    pub mask: f32x8,
-    pub depth: f32x8,
-    pub N: V3,
-    pub P: V3,
-    pub V: V3,
 }
 
 impl<'a> PlaneF<'a> {
@@ -131,7 +123,7 @@ impl<'a> PlaneF<'a> {
         y: f32,
         lanes: usize,
         ray: &impl Fn(usize) -> Ray,
-    ) -> Option<PlaneHit8> {
+    ) -> Option<Hit8> {
         let (o, d) = self.rays(camera, x, y);
         let n = V3::splat(self.n);
         let denom = n.dot(&d);
@@ -153,7 +145,7 @@ impl<'a> PlaneF<'a> {
         let mut mask = (hit & sure).to_bitmask() & used;
         let V = d.scale(f32x8::splat(-1.0));
         if doubtful == 0 {
-            return (mask != 0).then(|| PlaneHit8 { mask: bits(mask), depth: t, N: n, P, V });
+            return (mask != 0).then(|| Hit8 { mask: bits(mask), depth: t, d2: f32x8::ZERO, N: n, P, V });
         }
         // The doubtful lanes, as the f64 path decides them.
         let (mut depth, mut Pv, mut Vv) = (t.to_array(), lanes_of(&P), lanes_of(&V));
@@ -169,9 +161,10 @@ impl<'a> PlaneF<'a> {
                 (Pv[axis][k], Vv[axis][k]) = (p[axis], v[axis]);
             }
         }
-        (mask != 0).then(|| PlaneHit8 {
+        (mask != 0).then(|| Hit8 {
             mask: bits(mask),
             depth: f32x8::new(depth),
+            d2: f32x8::ZERO,
             N: n,
             P: V3::from_lanes(&Pv),
             V: V3::from_lanes(&Vv),

@@ -24,12 +24,12 @@ pub(super) struct SphereF<'a> {
     pub material: &'a Material,
 }
 
-/// Eight ray–sphere hits in the sphere's frame.
+/// Eight ray–sphere hits in the sphere's frame (or ray–plane hits, `fast/plane.rs`).
 pub(super) struct Hit8 {
     pub mask: f32x8,
     pub depth: f32x8,
     /// Squared distance of the sample from the sphere's axis on the image plane
-    /// (orthographic; coverage mode uses it).
+    /// (orthographic; coverage mode uses it; 0 for planes).
     pub d2: f32x8,
     pub N: V3,
     pub P: V3,
