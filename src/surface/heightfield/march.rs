@@ -3,10 +3,11 @@
 
 use super::bounds::CellGrid;
 use super::heightmap::Bicubic;
-use super::root::{crossing_step, refine, refine_with_slope, taylor_step};
+use super::root::{crossing_step, refine_with_slope, taylor_step};
 use super::{F_TOLERANCE, HeightKind, Heightfield};
 use crate::surface::Ray;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
+use std::cell::Cell;
 
 impl Heightfield {
     /// The ray's parameter interval inside the bounding box, clipped to t ≥ 0.
@@ -35,9 +36,11 @@ impl Heightfield {
         p.z - self.base - self.height_only(p.truncate())
     }
 
-    /// The first root of f in [t0, t1] by Lipschitz-safe stepping and refinement. The
-    /// evaluations are charged to the render's work meter once, at the end.
-    pub(super) fn march(&self, ray: &Ray, t0: f64, t1: f64) -> Option<f64> {
+    /// The first root of f in [t0, t1] by Lipschitz-safe stepping and refinement, and ∇h
+    /// there when the march's last evaluation worked it out (at that very point, so the
+    /// normal need not evaluate h again). The evaluations are charged to the render's work
+    /// meter once, at the end.
+    pub(super) fn march(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, Option<DVec2>)> {
         let (lo, hi) = self.z_range;
         let tolerance = F_TOLERANCE * lo.abs().max(hi.abs()).max(1.0);
         let min_step = (t1 - t0) / 4096.0;
@@ -46,10 +49,11 @@ impl Heightfield {
             let HeightKind::Image(map) = &self.kind else { return None };
             (b.cells() == (g.nx, g.ny)).then(|| Patches::new(self, b, map.width, map.height, ray))
         });
-        let mut m = March { hf: self, ray, min_step, tolerance, last, patches, poly: None, units: 0 };
+        let mut m =
+            March { hf: self, ray, min_step, tolerance, last, patches, poly: None, units: 0, gradient: None };
         let hit = m.walk(t0, t1);
         crate::limits::work::charge(m.units);
-        hit
+        hit.map(|t| (t, m.gradient.filter(|&(at, _)| at == t).map(|(_, g)| g)))
     }
 
     /// The bound of f along `ray` from the global Lipschitz constant alone.
@@ -57,11 +61,11 @@ impl Heightfield {
         Bound { slope: self.slope(ray, self.lipschitz), curvature: None }
     }
 
-    /// f(t) and f′(t) = d_z − ∇h·d_xy.
-    fn f_and_derivative(&self, ray: &Ray, t: f64) -> (f64, f64) {
+    /// f(t), f′(t) = d_z − ∇h·d_xy, and ∇h at the ray's point.
+    fn f_slope_gradient(&self, ray: &Ray, t: f64) -> (f64, f64, DVec2) {
         let p = ray.at(t);
         let (h, g) = self.height_and_gradient(p.truncate());
-        (p.z - self.base - h, ray.dir.z - g.dot(ray.dir.truncate()))
+        (p.z - self.base - h, ray.dir.z - g.dot(ray.dir.truncate()), g)
     }
 
     /// |d_z| + K·|d_xy|: the bound of |f′| along `ray` where |∇h| ≤ K.
@@ -95,6 +99,8 @@ struct March<'a> {
     poly: Option<CellPoly>,
     /// Work units spent (evaluations of h times its terms).
     units: u64,
+    /// The last t where ∇h was worked out, and ∇h there.
+    gradient: Option<(f64, DVec2)>,
 }
 
 /// What a heightmap's cells need to write f along one ray as a polynomial per patch.
@@ -246,7 +252,9 @@ impl March<'_> {
             }
             None => {
                 self.units += self.hf.terms();
-                self.hf.f_and_derivative(self.ray, t)
+                let (f, df, g) = self.hf.f_slope_gradient(self.ray, t);
+                self.gradient = Some((t, g));
+                (f, df)
             }
         };
         (f, Some(df))
@@ -279,7 +287,18 @@ impl March<'_> {
                     Some(p) => {
                         refine_with_slope(|s| p.value_and_slope(s), ta, t, fa, f, tolerance, &mut calls)
                     }
-                    None => refine(|s| self.hf.f(self.ray, s), ta, t, fa, f, tolerance, &mut calls),
+                    None => {
+                        // Newton with the slope, keeping ∇h at the last point for the normal.
+                        let last = Cell::new(None);
+                        let g = |s: f64| {
+                            let (f, df, g) = self.hf.f_slope_gradient(self.ray, s);
+                            last.set(Some((s, g)));
+                            (f, df)
+                        };
+                        let root = refine_with_slope(g, ta, t, fa, f, tolerance, &mut calls);
+                        self.gradient = last.get().or(self.gradient);
+                        root
+                    }
                 };
                 self.units += calls * if self.poly.is_some() { 1 } else { self.hf.terms() };
                 return Some(root);
@@ -330,7 +349,8 @@ impl March<'_> {
             p.z - first.lo
         } else {
             self.units += hf.terms();
-            let (f, df) = hf.f_and_derivative(ray, ta);
+            let (f, df, g) = hf.f_slope_gradient(ray, ta);
+            self.gradient = Some((ta, g));
             if f.abs() <= self.tolerance {
                 return Some(ta);
             }
@@ -502,7 +522,7 @@ mod tests {
                     if cell_of(&hf, ray.at(t)) != cell_of(&hf, p) {
                         continue;
                     }
-                    let (f, df) = hf.f_and_derivative(&ray, t);
+                    let (f, df, _) = hf.f_slope_gradient(&ray, t);
                     let (q, dq) = poly.value_and_slope(t);
                     assert!((q - f).abs() <= 1e-13, "value {q} vs {f}");
                     assert!((dq - df).abs() <= 1e-11 * (1.0 + df.abs()), "slope {dq} vs {df}");

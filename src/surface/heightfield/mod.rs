@@ -6,9 +6,9 @@
 //! jump over the surface, however grazing the ray; a floor on the step (1/4096 of the
 //! ray's path through the bounding box) bounds the work, and can only miss a crest that
 //! the ray crosses over less than that floor. A sign change between two consecutive
-//! evaluations is then refined (regula falsi with the Illinois fix, halving as a fallback)
-//! until |f| is below 10⁻¹⁰ of the heights' scale, so the hit lies on the surface (no
-//! acne, no holes).
+//! evaluations is then refined (Newton's method kept inside the bracket, halving where a
+//! step would leave it) until |f| is below 10⁻¹⁰ of the heights' scale, so the hit lies on
+//! the surface (no acne, no holes); ∇h from that last evaluation gives the normal.
 //!
 //! Gaussian bumps also get a grid of cells over the domain with exact per-cell bounds of
 //! h, |∇h| and the Hessian's norm (each bump's are exact on a rectangle: its Gaussian and
@@ -45,6 +45,11 @@ use super::{Hit, Ray};
 use bounds::{CellGrid, bounds};
 use glam::{DVec2, DVec3};
 use std::f64::consts::TAU;
+
+/// N = normalize(−∂h/∂x, −∂h/∂y, 1) from ∇h.
+fn normal_of(g: DVec2) -> DVec3 {
+    DVec3::new(-g.x, -g.y, 1.0).normalize()
+}
 
 /// A Gaussian bump h·exp(−|p − c|²/(2w²)).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -232,8 +237,7 @@ impl Heightfield {
     /// N = normalize(−∂h/∂x, −∂h/∂y, 1) from the analytic gradient.
     #[must_use]
     pub fn normal(&self, p: DVec2) -> DVec3 {
-        let g = self.gradient(p);
-        DVec3::new(-g.x, -g.y, 1.0).normalize()
+        normal_of(self.gradient(p))
     }
 
     /// N from central finite differences of h with step `step` (for the benchmark).
@@ -286,11 +290,11 @@ impl Heightfield {
     /// The first hit with t > 0 inside the domain.
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let t = if matches!(self.kind, HeightKind::Plane) {
+        let (t, gradient) = if matches!(self.kind, HeightKind::Plane) {
             let t = (self.base - ray.origin.z) / ray.dir.z;
             let p = ray.at(t).truncate();
             let inside = p.cmpge(self.min).all() && p.cmple(self.max).all();
-            (t > 0.0 && t.is_finite() && inside).then_some(t)?
+            ((t > 0.0 && t.is_finite() && inside).then_some(t)?, None)
         } else {
             let (t0, t1) = self.clip(ray)?;
             self.march(ray, t0, t1)?
@@ -300,7 +304,8 @@ impl Heightfield {
         let normal = match (self.normals, &self.kind) {
             // normalize(0, 0, 1), exactly, without the work.
             (Normals::Analytic, HeightKind::Plane) => DVec3::Z,
-            (Normals::Analytic, _) => self.normal(p),
+            // ∇h at this very point, from the march's last evaluation.
+            (Normals::Analytic, _) => gradient.map_or_else(|| self.normal(p), normal_of),
             (Normals::FiniteDifference { step }, _) => self.normal_finite_difference(p, step),
         };
         Some(Hit { t, point, normal, patch: None })

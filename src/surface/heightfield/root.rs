@@ -29,67 +29,12 @@ pub(super) fn crossing_step(g: f64, dg: f64, m: f64) -> Option<f64> {
     (dg + m * s < 0.0 && s.is_finite()).then_some(s)
 }
 
-/// The root of g in [a, b], where g(a) = `ga` and g(b) = `gb` have opposite signs:
-/// regula falsi with the Illinois fix (an end kept twice in a row has its value halved),
-/// halving whenever the interpolated point is not strictly inside or the bracket failed to
-/// halve in three steps. It stops where |g| ≤ `g_tolerance`, where two successive
-/// estimates agree to 10⁻¹³ of the ray parameter, or where the bracket is two adjacent
-/// doubles; at most 200 evaluations, counted in `calls`.
-#[must_use]
-pub(super) fn refine(
-    g: impl Fn(f64) -> f64,
-    mut a: f64,
-    mut b: f64,
-    mut ga: f64,
-    mut gb: f64,
-    g_tolerance: f64,
-    calls: &mut u64,
-) -> f64 {
-    let tolerance = 1e-13 * a.abs().max(b.abs()).max(1.0);
-    let mut kept = 0i8;
-    let mut width = b - a;
-    let mut previous = f64::NAN;
-    for i in 0..200 {
-        let mid = 0.5 * (a + b);
-        if mid <= a || mid >= b {
-            break;
-        }
-        let mut m = a - ga * (b - a) / (gb - ga);
-        if i % 3 == 2 {
-            if b - a > 0.5 * width {
-                m = mid;
-            }
-            width = b - a;
-        }
-        if !(m > a && m < b) {
-            m = mid;
-        }
-        let gm = g(m);
-        *calls += 1;
-        if gm.abs() <= g_tolerance || (m - previous).abs() <= tolerance {
-            return m;
-        }
-        previous = m;
-        if gm.signum() == ga.signum() {
-            (a, ga) = (m, gm);
-            if kept == 1 {
-                gb *= 0.5;
-            }
-            kept = 1;
-        } else {
-            (b, gb) = (m, gm);
-            if kept == -1 {
-                ga *= 0.5;
-            }
-            kept = -1;
-        }
-    }
-    b
-}
-
-/// [`refine`] for a function whose slope is known too (`g` returns both): Newton's method
-/// kept inside the bracket [a, b] (halving where a step would leave it), which shrinks with
-/// every evaluation. The same stopping rules; at most 200 evaluations, counted in `calls`.
+/// The root of g in [a, b], where g(a) = `ga` and g(b) = `gb` have opposite signs and `g`
+/// returns g and its slope: Newton's method kept inside the bracket (halving where a step
+/// would leave it), which shrinks with every evaluation. It stops where |g| ≤
+/// `g_tolerance`, where two successive estimates agree to 10⁻¹³ of the ray parameter, or
+/// where the bracket is two adjacent doubles; at most 200 evaluations, counted in `calls`.
+/// The root returned is the last point evaluated but where the bracket ran out.
 #[must_use]
 pub(super) fn refine_with_slope(
     g: impl Fn(f64) -> (f64, f64),
@@ -126,7 +71,8 @@ pub(super) fn refine_with_slope(
             }
         }
         if (next - t).abs() <= tolerance {
-            return next;
+            // t is as good, and was evaluated (its caller may keep what it worked out there).
+            return t;
         }
         t = next;
     }
@@ -165,27 +111,6 @@ mod tests {
     }
 
     #[test]
-    fn refine_converges_quickly() {
-        let calls = std::cell::Cell::new(0);
-        let g = |x: f64| {
-            calls.set(calls.get() + 1);
-            x * x * x - 2.0
-        };
-        let root = refine(g, 0.0, 3.0, -2.0, 25.0, 0.0, &mut 0);
-        let exact = 2f64.cbrt();
-        // Successive estimates agreeing to 10⁻¹³ leave an error of that order at most.
-        assert!((root - exact).abs() <= 1e-13 * exact, "{root} vs {exact}");
-        assert!(calls.get() < 40, "{} evaluations", calls.get());
-        // A root at an end of a flat-then-steep function still converges.
-        let h = |x: f64| if x < 0.9 { -1e-12 } else { x - 0.9 };
-        let r = refine(h, 0.0, 1.0, -1e-12, 0.1, 0.0, &mut 0);
-        assert!((r - 0.9).abs() < 1e-12, "{r}");
-        // With a tolerance on g it stops early, still inside the bracket and close to the root.
-        let r = refine(|x: f64| x * x - 2.0, 1.0, 2.0, -1.0, 2.0, 1e-13, &mut 0);
-        assert!((r * r - 2.0).abs() <= 1e-13, "{r}");
-    }
-
-    #[test]
     fn refine_with_slope_converges_in_a_few_steps_and_stays_in_the_bracket() {
         let mut calls = 0;
         let g = |x: f64| (x * x * x - 2.0, 3.0 * x * x);
@@ -205,5 +130,8 @@ mod tests {
         let k = |x: f64| if x < 0.9 { (-1e-12, 0.0) } else { (x - 0.9, 1.0) };
         let r = refine_with_slope(k, 0.0, 1.0, -1e-12, 0.1, 0.0, &mut 0);
         assert!((r - 0.9).abs() < 1e-12, "{r}");
+        // With a tolerance on g it stops early, still inside the bracket and close to the root.
+        let r = refine_with_slope(|x: f64| (x * x - 2.0, 2.0 * x), 1.0, 2.0, -1.0, 2.0, 1e-13, &mut 0);
+        assert!((r * r - 2.0).abs() <= 1e-13 && r > 1.0 && r < 2.0, "{r}");
     }
 }

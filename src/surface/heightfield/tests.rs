@@ -301,3 +301,27 @@ fn bicubic_patches_equal_the_weighted_samples() {
         assert_vec_close(gp.extend(0.0), grad.extend(0.0), 1e-11);
     }
 }
+
+/// The normal a hit gets from the march's last evaluation is the normal at the hit point,
+/// bit for bit, for every kind and at grazing angles too.
+#[test]
+fn a_hits_normal_is_the_normal_at_its_point() {
+    for hf in [bumps(), waves(), image()] {
+        let mut hits = 0;
+        for i in 0..300 {
+            let k = f64::from(i);
+            let elevation = (1.0 + 80.0 * ((k * 0.618).fract())).to_radians();
+            let azimuth = k * 2.3;
+            let dir = -DVec3::new(
+                azimuth.cos() * elevation.cos(),
+                azimuth.sin() * elevation.cos(),
+                elevation.sin(),
+            );
+            let target = DVec3::new((k * 0.37).sin() * 1.5, (k * 0.53).cos() * 1.2, 0.1);
+            let Some(hit) = hf.intersect(&Ray { origin: target - 6.0 * dir, dir }) else { continue };
+            assert_eq!(hit.normal, hf.normal(hit.point.truncate()), "ray {i}");
+            hits += 1;
+        }
+        assert!(hits > 200, "{hits}");
+    }
+}
