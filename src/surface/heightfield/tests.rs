@@ -325,3 +325,36 @@ fn a_hits_normal_is_the_normal_at_its_point() {
         assert!(hits > 200, "{hits}");
     }
 }
+
+/// Heightmaps one sample wide or tall, a single patch and a single sample (their patches
+/// degenerate along an axis) are hit where f first changes sign, as larger ones are.
+#[test]
+fn thin_heightmaps_are_hit_at_the_first_root() {
+    for (w, h) in [(1, 1), (1, 5), (5, 1), (2, 2), (3, 2)] {
+        let samples = (0..w * h).map(|i| 0.2 + 0.6 * ((i as f32) * 0.77).sin().abs()).collect();
+        let kind = HeightKind::Image(HeightMap { width: w, height: h, samples, scale: 0.5 });
+        let hf = Heightfield::new(kind, 0.0, DVec2::new(-1.5, -1.0), DVec2::new(1.5, 1.0));
+        let mut hits = 0;
+        for i in 0..40 {
+            let k = f64::from(i);
+            let elevation = (5.0 + 2.0 * k).to_radians();
+            let azimuth = k * 0.9;
+            let dir = -DVec3::new(
+                azimuth.cos() * elevation.cos(),
+                azimuth.sin() * elevation.cos(),
+                elevation.sin(),
+            );
+            let target = DVec3::new((k * 0.37).sin(), (k * 0.53).cos() * 0.8, 0.2);
+            let ray = Ray { origin: target - 5.0 * dir, dir };
+            match (hf.intersect(&ray).map(|hit| hit.t), brute_first_root(&hf, &ray)) {
+                (Some(t), Some(want)) => {
+                    assert!((t - want).abs() < 1e-3, "{w}×{h}, ray {i}: {t} vs {want}");
+                    hits += 1;
+                }
+                (None, None) => {}
+                other => panic!("{w}×{h}, ray {i}: {other:?}"),
+            }
+        }
+        assert!(hits > 20, "{w}×{h}: {hits} hits");
+    }
+}
