@@ -3,7 +3,13 @@
 use wide::f32x8;
 
 /// 0, 1, …, 7: the lane index.
-pub(super) const LANES: f32x8 = f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+const LANES: f32x8 = f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+
+/// first + k·step in lane k: the image-plane x of a block's eight samples.
+#[must_use]
+pub(super) fn lane_x(first: f64, step: f64) -> f32x8 {
+    f32x8::splat(first as f32) + LANES * f32x8::splat(step as f32)
+}
 
 /// Eight 3-vectors, one per lane.
 #[derive(Clone, Copy)]

@@ -33,8 +33,8 @@ use crate::limits::work::Meter;
 use crate::scene::{Antialias, Scene};
 use crate::surface::{Ray, Surface};
 use glam::DVec3;
-use lanes::LANES;
-use plane::{PlaneF, lane_x};
+use lanes::lane_x;
+use plane::PlaneF;
 use rayon::prelude::*;
 use shader::{Shader, f3};
 use sphere::{Hit8, SphereF, orthographic_hit, perspective_hit};
@@ -315,8 +315,8 @@ impl<'a> Plan<'a> {
             }
             any |= nearer_take_colour(&s.shader, &hit, &mut colour, &mut best);
         }
+        let x = lane_x(x_first, self.step[0]);
         for p in &self.planes {
-            let x = lane_x(x_first, self.step[0]);
             let Some(hit) = p.hits(&self.camera, x, y as f32, lanes, &|k| self.ray(pass, first + k)) else {
                 continue;
             };
@@ -329,10 +329,7 @@ impl<'a> Plan<'a> {
     fn sphere_hit(&self, s: &SphereF, x_first: f64, y: f64) -> Option<Hit8> {
         match self.camera.projection {
             Projection::Orthographic { .. } => orthographic_hit(s, x_first, y, self.step[0]),
-            Projection::Perspective { .. } => {
-                let x = f32x8::splat(x_first as f32) + LANES * f32x8::splat(self.step[0] as f32);
-                perspective_hit(s, x, y as f32)
-            }
+            Projection::Perspective { .. } => perspective_hit(s, lane_x(x_first, self.step[0]), y as f32),
         }
     }
 
@@ -470,6 +467,12 @@ fn list_edge_lanes(s: &SphereF, hit: &Hit8, list: &mut Vec<u32>, first: u32, lan
     }
 }
 
+/// A world vector in the camera's axes (right, up, back): the frame of analytic spheres and
+/// planes in lanes.
+fn camera_axes(camera: &Camera, v: DVec3) -> DVec3 {
+    DVec3::new(v.dot(camera.right), v.dot(camera.up), -v.dot(camera.forward))
+}
+
 /// The heightfield of an object that is a plane near enough the eye for f32 lanes
 /// ([`plane::near_enough`]); other planes are traced in f64.
 fn plane_in_lanes<'o>(
@@ -478,7 +481,7 @@ fn plane_in_lanes<'o>(
 ) -> Option<&'o crate::surface::Heightfield> {
     match &o.surface {
         Surface::Heightfield(h)
-            if matches!(h.kind(), crate::surface::HeightKind::Plane) && plane::near_enough(camera, h) =>
+            if matches!(h.kind(), crate::surface::HeightKind::Plane) && plane::near_enough(camera, o, h) =>
         {
             Some(h)
         }
@@ -513,7 +516,7 @@ fn sphere_f<'a>(
     options: FastOptions,
 ) -> SphereF<'a> {
     let camera = scene.camera;
-    let axes = |v: DVec3| DVec3::new(v.dot(camera.right), v.dot(camera.up), -v.dot(camera.forward));
+    let axes = |v: DVec3| camera_axes(&camera, v);
     let (lo, hi) = ((radius - half_diag).max(0.0), radius + half_diag);
     SphereF {
         c: axes(center - camera.eye),

@@ -6,7 +6,8 @@
 //! f64 path's own code instead, so every lane hits or misses as it does there.
 #![allow(non_snake_case)] // N, P, V as in the lecture.
 
-use super::lanes::{LANES, V3};
+use super::camera_axes;
+use super::lanes::V3;
 use super::shader::{Shader, f3};
 use super::sphere::Hit8;
 use super::traced::frame_origin;
@@ -31,12 +32,12 @@ const MIN_FACING: f32 = 1e-3;
 /// `a_plane_seen_from_far_away_within_one_level_of_the_f64_path`).
 const NEAR: f64 = 100.0;
 
-/// Whether the plane heightfield `hf` is near enough the eye to be intersected in lanes.
+/// Whether the plane heightfield `hf` of `object` is near enough the eye to be intersected
+/// in lanes.
 #[must_use]
-pub(super) fn near_enough(camera: &Camera, hf: &Heightfield) -> bool {
+pub(super) fn near_enough(camera: &Camera, object: &Object, hf: &Heightfield) -> bool {
     let half = 0.5 * (hf.max() - hf.min());
-    let centre = (0.5 * (hf.min() + hf.max())).extend(hf.base());
-    (camera.eye - centre).length() <= NEAR * half.length()
+    (camera.eye - frame_origin(&object.surface)).length() <= NEAR * half.length()
 }
 
 /// A plane heightfield in its frame, with the lights moved into it.
@@ -57,10 +58,6 @@ pub(super) struct PlaneF<'a> {
     eye: [f32; 3],
     /// Positions in a block are at most about this large (for the margins).
     scale: f32,
-    /// World vector → camera axes.
-    right: DVec3,
-    up: DVec3,
-    back: DVec3,
 }
 
 impl<'a> PlaneF<'a> {
@@ -74,8 +71,7 @@ impl<'a> PlaneF<'a> {
         plane_size: f64,
     ) -> Self {
         let camera = scene.camera;
-        let (right, up, back) = (camera.right, camera.up, -camera.forward);
-        let axes = |v: DVec3| DVec3::new(v.dot(right), v.dot(up), v.dot(back));
+        let axes = |v: DVec3| camera_axes(&camera, v);
         let origin = frame_origin(&object.surface);
         let half = 0.5 * (surface.max() - surface.min());
         let eye = axes(camera.eye - origin);
@@ -90,9 +86,6 @@ impl<'a> PlaneF<'a> {
             half: [half.x as f32, half.y as f32],
             eye: f3(eye),
             scale: scale as f32,
-            right,
-            up,
-            back,
         }
     }
 
@@ -156,7 +149,8 @@ impl<'a> PlaneF<'a> {
             let Some(h) = self.surface.intersect(&r) else { continue };
             mask |= 1 << k;
             depth[k] = h.t as f32;
-            let (p, v) = (self.axes(h.point - self.origin), self.axes(camera.view_vector(h.point)));
+            let axes = |v: DVec3| f3(camera_axes(camera, v));
+            let (p, v) = (axes(h.point - self.origin), axes(camera.view_vector(h.point)));
             for axis in 0..3 {
                 (Pv[axis][k], Vv[axis][k]) = (p[axis], v[axis]);
             }
@@ -170,11 +164,6 @@ impl<'a> PlaneF<'a> {
             V: V3::from_lanes(&Vv),
         })
     }
-
-    /// A world vector in camera axes, as f32.
-    fn axes(&self, v: DVec3) -> [f32; 3] {
-        f3(DVec3::new(v.dot(self.right), v.dot(self.up), v.dot(self.back)))
-    }
 }
 
 /// The lanes of a bit mask as an f32x8 mask (all bits set where set).
@@ -186,11 +175,6 @@ fn bits(mask: u32) -> f32x8 {
 /// A V3's lanes as arrays, per axis.
 fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
     [v.x.to_array(), v.y.to_array(), v.z.to_array()]
-}
-
-/// x of the eight lanes of a block starting at image-plane `x_first`, `step` apart.
-pub(super) fn lane_x(x_first: f64, step: f64) -> f32x8 {
-    f32x8::splat(x_first as f32) + LANES * f32x8::splat(step as f32)
 }
 
 #[cfg(test)]
@@ -267,7 +251,7 @@ mod tests {
             let eye = DVec3::new(-0.25, 0.25, 0.25) + distance * DVec3::new(0.0, -0.6, 0.8);
             let camera =
                 Camera::look_at(eye, DVec3::new(-0.25, 0.25, 0.25), DVec3::Z, s.camera.projection).unwrap();
-            near_enough(&camera, hf)
+            near_enough(&camera, &s.objects[0], hf)
         };
         assert!(at(10.0) && at(247.0));
         assert!(!at(248.0) && !at(1e5));

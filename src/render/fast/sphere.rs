@@ -3,7 +3,7 @@
 //! unit sphere 10⁶ units away keeps full f32 precision).
 #![allow(non_snake_case)] // N, P, V as in the lecture.
 
-use super::lanes::{LANES, V3};
+use super::lanes::{V3, lane_x};
 use super::shader::Shader;
 use crate::lighting::Material;
 use glam::DVec3;
@@ -47,7 +47,7 @@ pub(super) fn orthographic_hit(s: &SphereF, x_first: f64, y: f64, step: f64) -> 
         return None;
     }
     // dx relative to the centre, from f64 so that far-off centres lose nothing.
-    let dx = f32x8::splat((x_first - s.c.x) as f32) + LANES * f32x8::splat(step as f32);
+    let dx = lane_x(x_first - s.c.x, step);
     let dy = f32x8::splat(dy);
     let d2 = dx * dx + dy * dy;
     let r2 = f32x8::splat(r * r);

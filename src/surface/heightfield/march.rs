@@ -450,7 +450,7 @@ fn band(ray: &Ray, inv_dz: f64, lo: f64, hi: f64, ta: f64, tb: f64) -> Option<(f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::surface::heightfield::tests::image;
+    use crate::surface::heightfield::tests::{downwards, image};
 
     /// Rays over `hf` from many directions (steep, grazing, along an axis), with a point
     /// of each inside the domain.
@@ -460,11 +460,7 @@ mod tests {
                 let k = f64::from(i);
                 let elevation = (5.0 + 2.0 * k).to_radians();
                 let azimuth = if i % 10 == 0 { 0.0 } else { k * 0.9 };
-                let dir = -DVec3::new(
-                    azimuth.cos() * elevation.cos(),
-                    azimuth.sin() * elevation.cos(),
-                    elevation.sin(),
-                );
+                let dir = downwards(elevation, azimuth);
                 let target = DVec3::new((k * 0.37).sin() * 1.5, (k * 0.53).cos() * 1.2, 0.1);
                 Ray { origin: target - 5.0 * dir, dir }
             })

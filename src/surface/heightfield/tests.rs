@@ -26,6 +26,12 @@ pub(super) fn image() -> Heightfield {
     Heightfield::new(kind, 0.0, DVec2::new(-2.0, -1.5), DVec2::new(2.0, 1.5))
 }
 
+/// The direction of a ray coming down at `elevation` (radians) above the xy-plane, from
+/// `azimuth` (radians from +x).
+pub(super) fn downwards(elevation: f64, azimuth: f64) -> DVec3 {
+    -DVec3::new(azimuth.cos() * elevation.cos(), azimuth.sin() * elevation.cos(), elevation.sin())
+}
+
 #[test]
 fn bump_height_and_gradient_by_hand() {
     let h = Heightfield::new(
@@ -116,11 +122,7 @@ fn marching_finds_the_first_hit_even_at_grazing_angles() {
             // Elevation from 60° down to 1.5°: the low ones skim the crests.
             let elevation = (60.0 - k).max(1.5).to_radians();
             let azimuth = k * 0.7;
-            let dir = -DVec3::new(
-                azimuth.cos() * elevation.cos(),
-                azimuth.sin() * elevation.cos(),
-                elevation.sin(),
-            );
+            let dir = downwards(elevation, azimuth);
             let target = DVec3::new((k * 0.3).sin() * 0.8, (k * 0.5).cos() * 0.8, 0.0);
             let ray = Ray { origin: target - 6.0 * dir, dir };
             let got = hf.intersect(&ray).map(|h| h.t);
@@ -208,8 +210,7 @@ fn assert_grid_march_agrees(with_grid: &Heightfield) {
         let k = f64::from(i);
         let elevation = (0.5 + 89.0 * ((k * 0.618).fract())).to_radians();
         let azimuth = k * 2.3;
-        let dir =
-            -DVec3::new(azimuth.cos() * elevation.cos(), azimuth.sin() * elevation.cos(), elevation.sin());
+        let dir = downwards(elevation, azimuth);
         let target = DVec3::new((k * 0.37).sin() * 1.9, (k * 0.53).cos() * 1.9, 0.1 + 0.3 * (k * 0.7).sin());
         let ray = Ray { origin: target - 8.0 * dir, dir };
         match (with_grid.intersect(&ray), without.intersect(&ray)) {
@@ -312,11 +313,7 @@ fn a_hits_normal_is_the_normal_at_its_point() {
             let k = f64::from(i);
             let elevation = (1.0 + 80.0 * ((k * 0.618).fract())).to_radians();
             let azimuth = k * 2.3;
-            let dir = -DVec3::new(
-                azimuth.cos() * elevation.cos(),
-                azimuth.sin() * elevation.cos(),
-                elevation.sin(),
-            );
+            let dir = downwards(elevation, azimuth);
             let target = DVec3::new((k * 0.37).sin() * 1.5, (k * 0.53).cos() * 1.2, 0.1);
             let Some(hit) = hf.intersect(&Ray { origin: target - 6.0 * dir, dir }) else { continue };
             assert_eq!(hit.normal, hf.normal(hit.point.truncate()), "ray {i}");
@@ -339,11 +336,7 @@ fn thin_heightmaps_are_hit_at_the_first_root() {
             let k = f64::from(i);
             let elevation = (5.0 + 2.0 * k).to_radians();
             let azimuth = k * 0.9;
-            let dir = -DVec3::new(
-                azimuth.cos() * elevation.cos(),
-                azimuth.sin() * elevation.cos(),
-                elevation.sin(),
-            );
+            let dir = downwards(elevation, azimuth);
             let target = DVec3::new((k * 0.37).sin(), (k * 0.53).cos() * 0.8, 0.2);
             let ray = Ray { origin: target - 5.0 * dir, dir };
             match (hf.intersect(&ray).map(|hit| hit.t), brute_first_root(&hf, &ray)) {
