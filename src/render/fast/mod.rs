@@ -16,6 +16,7 @@
 #![allow(non_snake_case)] // N, L, V, H as in the lecture.
 
 mod lanes;
+mod march;
 mod plane;
 mod poly;
 mod pow;

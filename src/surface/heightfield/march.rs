@@ -4,14 +4,16 @@
 use super::bounds::CellGrid;
 use super::heightmap::Bicubic;
 use super::root::{crossing_step, refine_with_slope, taylor_step};
-use super::{F_TOLERANCE, HeightKind, Heightfield};
+use super::{F_TOLERANCE, FLOOR_STEPS, HeightKind, Heightfield};
 use crate::surface::Ray;
 use glam::{DVec2, DVec3};
 use std::cell::Cell;
 
 impl Heightfield {
-    /// The ray's parameter interval inside the bounding box, clipped to t ≥ 0.
-    pub(super) fn clip(&self, ray: &Ray) -> Option<(f64, f64)> {
+    /// The ray's parameter interval inside the bounding box (the domain × the bounds of h),
+    /// clipped to t ≥ 0: where the march looks for the first root.
+    #[must_use]
+    pub fn clip(&self, ray: &Ray) -> Option<(f64, f64)> {
         let lo = DVec3::new(self.min.x, self.min.y, self.z_range.0);
         let hi = DVec3::new(self.max.x, self.max.y, self.z_range.1);
         let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
@@ -43,7 +45,7 @@ impl Heightfield {
     pub(super) fn march(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, Option<DVec2>)> {
         let (lo, hi) = self.z_range;
         let tolerance = F_TOLERANCE * lo.abs().max(hi.abs()).max(1.0);
-        let min_step = (t1 - t0) / 4096.0;
+        let min_step = (t1 - t0) / FLOOR_STEPS;
         let last = Sample { t: t0, f: f64::NAN, df: None };
         let patches = self.bicubic.as_ref().zip(self.grid.as_ref()).and_then(|(b, g)| {
             let HeightKind::Image(map) = &self.kind else { return None };

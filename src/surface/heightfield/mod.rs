@@ -153,6 +153,8 @@ impl Gaussian {
 /// root is bracketed by then): far below anything a pixel can show, and it saves about a
 /// sixth of the evaluations that going on to the last bit would cost.
 pub(super) const F_TOLERANCE: f64 = 1e-10;
+/// The march's floor on a step is the ray's path through the bounding box over this.
+pub const FLOOR_STEPS: f64 = 4096.0;
 /// exp(−40) ≈ 4·10⁻¹⁸: a bump this far out adds nothing a double can hold next to its height.
 pub(super) const NEGLIGIBLE_EXPONENT: f64 = -40.0;
 
@@ -254,6 +256,20 @@ impl Heightfield {
     #[must_use]
     pub fn z_range(&self) -> (f64, f64) {
         self.z_range
+    }
+
+    /// K ≥ |∇h| over the whole domain (0 for a plane).
+    #[must_use]
+    pub fn lipschitz(&self) -> f64 {
+        self.lipschitz
+    }
+
+    /// M ≥ ‖∇²h‖ (the Hessian's spectral norm) over the whole domain: the largest of the
+    /// cells' bounds; `None` for a plane or a heightmap without a grid of patches.
+    #[must_use]
+    pub fn curvature(&self) -> Option<f64> {
+        let grid = self.grid.as_ref()?;
+        Some(grid.bounds.iter().fold(0.0, |m, c| m.max(c.m)))
     }
 
     /// h − base and ∇h at p.
