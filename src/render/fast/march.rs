@@ -14,6 +14,7 @@
 #![allow(non_snake_case)] // N as in the lecture.
 
 use super::lanes::V3;
+use super::pow::fast_exp2;
 use crate::surface::{FLOOR_STEPS, HeightKind, Heightfield, Hit, Normals, Ray};
 use glam::DVec3;
 use std::f64::consts::TAU;
@@ -33,13 +34,15 @@ const MIN_CROSSING_SLOPE: f32 = 0.02;
 /// rounding of the step itself.
 const STEP_SLACK: f32 = 1e-5;
 
-/// One Gaussian bump h·exp(k·|p − c|²) in the frame, k = −1/(2w²).
+/// One Gaussian bump h·exp(k·|p − c|²) = h·2^(k₂·|p − c|²) in the frame, k = −1/(2w²),
+/// k₂ = k·log₂e.
 #[derive(Clone, Copy, Debug)]
 struct BumpF {
     cx: f32,
     cy: f32,
     height: f32,
     k: f32,
+    k2: f32,
 }
 
 /// One wave A·sin(κ·p + φ) in the frame, κ = 2π/λ · direction.
@@ -102,6 +105,7 @@ impl<'a> MarchLanes<'a> {
                             cy: c.y as f32,
                             height: b.height as f32,
                             k: (-0.5 / (b.width * b.width)) as f32,
+                            k2: (-0.5 / (b.width * b.width) * std::f64::consts::LOG2_E) as f32,
                         }
                     })
                     .collect();
@@ -160,7 +164,7 @@ impl<'a> MarchLanes<'a> {
                 for b in bumps {
                     let dx = p.x - f32x8::splat(b.cx);
                     let dy = p.y - f32x8::splat(b.cy);
-                    let e = f32x8::splat(b.height) * (f32x8::splat(b.k) * (dx * dx + dy * dy)).exp();
+                    let e = f32x8::splat(b.height) * fast_exp2(f32x8::splat(b.k2) * (dx * dx + dy * dy));
                     h += e;
                     let w = f32x8::splat(2.0 * b.k) * e;
                     gx += w * dx;
@@ -209,30 +213,26 @@ impl<'a> MarchLanes<'a> {
             return;
         }
         let (o, d) = (V3::from_lanes(&o), V3::from_lanes(&d));
-        let outcome = self.march(&o, &d, f32x8::new(len), entry.map(|t| !t.is_nan()));
+        let live = f32x8::new(entry.map(|t| if t.is_nan() { 0.0 } else { 1.0 })).simd_gt(f32x8::ZERO);
+        let out = self.march(&o, &d, f32x8::new(len), live);
+        let (hit, miss) = (out.hit.to_bitmask(), out.miss.to_bitmask());
+        let (s, gx, gy) = (out.s.to_array(), out.gx.to_array(), out.gy.to_array());
         for (k, ray) in rays.iter().enumerate().take(lanes) {
-            if entry[k].is_nan() {
+            if entry[k].is_nan() || miss & (1 << k) != 0 {
                 continue;
             }
-            match outcome[k] {
-                Outcome::Miss => {}
-                Outcome::Hit { s, gradient } => {
-                    let t = entry[k] + f64::from(s);
-                    let normal =
-                        DVec3::new(-f64::from(gradient[0]), -f64::from(gradient[1]), 1.0).normalize();
-                    visit(k, Hit { t, point: ray.at(t), normal, patch: None });
-                }
-                Outcome::Undecided => {
-                    if let Some(hit) = self.hf.intersect(ray) {
-                        visit(k, hit);
-                    }
-                }
+            if hit & (1 << k) != 0 {
+                let t = entry[k] + f64::from(s[k]);
+                let normal = DVec3::new(-f64::from(gx[k]), -f64::from(gy[k]), 1.0).normalize();
+                visit(k, Hit { t, point: ray.at(t), normal, patch: None });
+            } else if let Some(hit) = self.hf.intersect(ray) {
+                visit(k, hit);
             }
         }
     }
 
-    /// The march of eight rays p = o + s·d, s ∈ [0, len], in the lanes `live`.
-    fn march(&self, o: &V3, d: &V3, len: f32x8, live: [bool; 8]) -> [Outcome; 8] {
+    /// The march of eight rays p = o + s·d, s ∈ [0, len], in the lanes `live` (a mask).
+    fn march(&self, o: &V3, d: &V3, len: f32x8, live: f32x8) -> Lanes {
         let zero = f32x8::ZERO;
         let (e_f, e_df) = (f32x8::splat(self.e_f), f32x8::splat(self.e_df));
         let d_xy = (d.x * d.x + d.y * d.y).sqrt();
@@ -242,153 +242,107 @@ impl<'a> MarchLanes<'a> {
         let floor = len / f32x8::splat(FLOOR_STEPS as f32);
         let min_crossing = slope * f32x8::splat(MIN_CROSSING_SLOPE);
         let tolerance = f32x8::splat(self.tolerance);
+        let two = f32x8::splat(2.0);
 
-        let mut outcome = [Outcome::Undecided; 8];
-        // Lanes still marching, and those refining a bracket [a, b] of exactly one root.
-        let mut marching = [false; 8];
-        let mut refining = [false; 8];
-        // The sign of f where the ray entered, and whether the last step was a crossing one.
+        let mut out = Lanes { hit: zero, miss: zero, s: zero, gx: zero, gy: zero };
+        // Masks of the lanes still marching, of those refining a bracket [a, b] of exactly
+        // one root, and of those whose last step was a crossing one.
+        let (mut marching, mut refining, mut crossed) = (zero, zero, zero);
+        // The sign of f where the ray entered.
         let mut sign = f32x8::ONE;
-        let mut crossed = [false; 8];
-        let mut s = zero;
-        let (mut a, mut b) = (zero, zero);
-        let mut units = 0;
+        let (mut s, mut a, mut b) = (zero, zero, zero);
+        let mut evaluations = 0;
         for evaluation in 0..MAX_EVALUATIONS {
+            evaluations += 1;
             let p = o.add(&d.scale(s));
             let height = self.height(&p);
             let f = p.z - f32x8::splat(self.base) - height.h;
             let df = d.z - (height.gx * d.x + height.gy * d.y);
             if evaluation == 0 {
                 sign = f.simd_lt(zero).select(-f32x8::ONE, f32x8::ONE);
-                let sure = f.abs().simd_gt(e_f).to_bitmask();
-                for k in 0..8 {
-                    marching[k] = live[k] && sure & (1 << k) != 0;
-                }
+                // Entering within rounding of the surface: undecided.
+                marching = live & f.abs().simd_gt(e_f);
             }
             let (g, dg) = (sign * f, sign * df);
-            #[cfg(any())]
-            if std::env::var("MARCH_DEBUG").is_ok() {
-                eprintln!(
-                    "eval {evaluation}: s {} g {} dg {} a {} b {} march {} refine {} crossed {}",
-                    s.to_array()[0],
-                    g.to_array()[0],
-                    dg.to_array()[0],
-                    a.to_array()[0],
-                    b.to_array()[0],
-                    marching[0],
-                    refining[0],
-                    crossed[0]
-                );
-            }
-            units += self.terms() * live.iter().filter(|&&l| l).count() as u64;
 
-            // The lanes' next point: refining lanes by Newton's method in their bracket,
-            // marching lanes by the safe or the crossing step.
+            // Newton's step, and where it is a hit: once the step is within the tolerance,
+            // where f′ is steep enough for rounding not to move the root far.
+            let q = g / dg;
+            let newton = s - q;
+            let converged = q.abs().simd_le(tolerance);
+            let steep = dg.abs().simd_ge(min_crossing);
+            let take = |done: f32x8, out: &mut Lanes| {
+                let hit = done & steep;
+                out.hit |= hit;
+                out.s = hit.select(newton, out.s);
+                out.gx = hit.select(height.gx, out.gx);
+                out.gy = hit.select(height.gy, out.gy);
+            };
+
+            // Refining lanes: done once converged; else the bracket narrows where f32 knows
+            // the sign.
+            take(refining & converged, &mut out);
+            refining &= !converged;
+            a = (refining & g.simd_gt(e_f)).select(s, a);
+            b = (refining & g.simd_lt(-e_f)).select(s, b);
+
+            // After a crossing step the upper bound says f changed sign, whatever f32 finds:
+            // exactly one root since the last point, f monotone in between.
+            let landed = marching & crossed;
+            take(landed & converged, &mut out);
+            b = landed.select(s, b);
+            refining |= landed & !converged;
+            marching &= !landed;
+
+            // Marching lanes: within rounding of the surface (or across it) without a
+            // crossing step, f32 cannot tell whether the ray touches it: undecided. At the
+            // end of the box: a miss.
+            marching &= g.simd_gt(e_f);
+            let end = marching & s.simd_ge(len);
+            out.miss |= end;
+            marching &= !end;
+            a = marching.select(s, a);
+
+            // The steps: the safe one (Lipschitz or Taylor lower bound), or the crossing one
+            // to where the Taylor upper bound reaches 0 while f′ < 0 surely.
             let g_lo = (g - e_f).max(zero);
             let (dg_lo, g_hi, dg_hi) = (dg - e_df, g + e_f, dg + e_df);
             let lipschitz = g_lo / slope;
-            let root = (dg_lo * dg_lo + f32x8::splat(2.0) * curvature * g_lo).sqrt();
-            let taylor = dg_lo
-                .simd_ge(zero)
-                .select((dg_lo + root) / curvature, f32x8::splat(2.0) * g_lo / (root - dg_lo));
+            let root = (dg_lo * dg_lo + two * curvature * g_lo).sqrt();
+            let taylor = dg_lo.simd_ge(zero).select((dg_lo + root) / curvature, two * g_lo / (root - dg_lo));
             let safe = lipschitz.max(taylor) * f32x8::splat(1.0 - STEP_SLACK);
-            let discriminant = dg_hi * dg_hi - f32x8::splat(2.0) * curvature * g_hi;
+            let discriminant = dg_hi * dg_hi - two * curvature * g_hi;
             let crossing =
                 f32x8::splat(2.0 * (1.0 + STEP_SLACK)) * g_hi / (discriminant.max(zero).sqrt() - dg_hi);
-            let can_cross =
-                (dg_hi.simd_lt(zero) & discriminant.simd_ge(zero) & (s + crossing).simd_le(len)).to_bitmask();
-            let newton = (s - g / dg).to_array();
+            crossed =
+                marching & dg_hi.simd_lt(zero) & discriminant.simd_ge(zero) & (s + crossing).simd_le(len);
+            // A safe step below the f64 march's floor: that march would take the floor step
+            // here, which f32 does not follow: undecided.
+            let stepping = marching & !crossed & safe.simd_ge(floor);
+            marching = crossed | stepping;
 
-            let (sa, ga, dga) = (s.to_array(), g.to_array(), dg.to_array());
-            let (safe, crossing) = (safe.to_array(), crossing.to_array());
-            let (e, min_crossing, len_a, floor) =
-                (e_f.to_array(), min_crossing.to_array(), len.to_array(), floor.to_array());
-            let (gx, gy, tolerance) = (height.gx.to_array(), height.gy.to_array(), tolerance.to_array());
-            let (mut aa, mut ba, mut next) = (a.to_array(), b.to_array(), sa);
-            // The root at Newton's step from s[k], once that step is within the tolerance,
-            // where f′ is steep enough for rounding not to move the root far.
-            let converged = |k: usize| (ga[k] / dga[k]).abs() <= tolerance[k];
-            let hit = |k: usize| {
-                (dga[k].abs() >= min_crossing[k])
-                    .then_some(Outcome::Hit { s: newton[k], gradient: [gx[k], gy[k]] })
-            };
-            // Newton's step from s[k] where it stays inside the bracket, else its middle.
-            let inside = |k: usize, a: f32, b: f32| {
-                if newton[k] > a && newton[k] < b { newton[k] } else { 0.5 * (a + b) }
-            };
-            for k in 0..8 {
-                if refining[k] {
-                    if converged(k) {
-                        refining[k] = false;
-                        outcome[k] = hit(k).unwrap_or(Outcome::Undecided);
-                        continue;
-                    }
-                    // Where f32 knows the sign, the bracket narrows.
-                    if ga[k] > e[k] {
-                        aa[k] = sa[k];
-                    } else if ga[k] < -e[k] {
-                        ba[k] = sa[k];
-                    }
-                    next[k] = inside(k, aa[k], ba[k]);
-                    continue;
-                }
-                if !marching[k] {
-                    continue;
-                }
-                if crossed[k] {
-                    // The upper bound says f changed sign by here, whatever f32 finds: exactly
-                    // one root since the last point, and f monotone in between.
-                    marching[k] = false;
-                    refining[k] = true;
-                    ba[k] = sa[k];
-                    if converged(k) {
-                        refining[k] = false;
-                        outcome[k] = hit(k).unwrap_or(Outcome::Undecided);
-                    }
-                    next[k] = inside(k, aa[k], ba[k]);
-                    continue;
-                }
-                if ga[k] <= e[k] {
-                    // Within rounding of the surface (or across it) without a crossing
-                    // step: f32 cannot tell whether the ray touches it here.
-                    marching[k] = false;
-                    continue;
-                }
-                if sa[k] >= len_a[k] {
-                    marching[k] = false;
-                    outcome[k] = Outcome::Miss;
-                    continue;
-                }
-                aa[k] = sa[k];
-                if can_cross & (1 << k) != 0 {
-                    crossed[k] = true;
-                    next[k] = sa[k] + crossing[k];
-                } else if safe[k] >= floor[k] {
-                    next[k] = (sa[k] + safe[k]).min(len_a[k]);
-                } else {
-                    // The f64 march would take its floor step here: leave the lane to it.
-                    marching[k] = false;
-                }
-            }
-            if !marching.iter().chain(&refining).any(|&m| m) {
+            let bracketed = newton.simd_gt(a) & newton.simd_lt(b);
+            let next = crossed.select(s + crossing, (s + safe).min(len));
+            let next = refining.select(bracketed.select(newton, (a + b) * f32x8::splat(0.5)), next);
+            if !(marching | refining).any() {
                 break;
             }
-            (a, b, s) = (f32x8::new(aa), f32x8::new(ba), f32x8::new(next));
+            s = next;
         }
-        crate::limits::work::charge(units);
-        outcome
+        let lanes = live.to_bitmask().count_ones();
+        crate::limits::work::charge(evaluations * self.terms() * u64::from(lanes));
+        out
     }
 }
 
-/// How a lane's march ended.
-#[derive(Clone, Copy, Debug)]
-enum Outcome {
-    /// No root in the box.
-    Miss,
-    /// The root at s from the entry, and ∇h there.
-    Hit { s: f32, gradient: [f32; 2] },
-    /// Left to the f64 march.
-    Undecided,
+/// How the lanes' marches ended: masks of hits and of misses (the other live lanes are
+/// left to f64), and per hit lane the root s from the entry and ∇h there.
+struct Lanes {
+    hit: f32x8,
+    miss: f32x8,
+    s: f32x8,
+    gx: f32x8,
+    gy: f32x8,
 }
 
 /// Half the diagonal of the heightfield's bounding box: points of it are at most this far

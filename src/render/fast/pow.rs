@@ -66,13 +66,15 @@ fn fast_log2(x: f32x8) -> f32x8 {
     e + t * p
 }
 
-/// 2^y: round y to n, 2^(y − n) by Cephes' degree-6 polynomial on [−½, ½] (2e-7 relative),
-/// times 2^n through the exponent bits; y below −126 gives 0.
+/// 2^y: round y to n (to even, as the CPU converts), 2^(y − n) by Cephes' degree-6
+/// polynomial on [−½, ½] (2e-7 relative), times 2^n through the exponent bits; y below
+/// −126 gives 0. y must not be NaN.
 #[must_use]
-fn fast_exp2(y: f32x8) -> f32x8 {
-    let y = y.max(f32x8::splat(-126.0)).min(f32x8::splat(126.0));
-    let n = y.round();
-    let f = y - n;
+#[inline]
+pub(super) fn fast_exp2(y: f32x8) -> f32x8 {
+    let y = y.fast_max(f32x8::splat(-126.0)).fast_min(f32x8::splat(126.0));
+    let n = y.round_int();
+    let f = y - f32x8::from_i32x8(n);
     let mut p = f32x8::splat(1.535_336_2e-4);
     // Cephes' minimax coefficients; the last is close to, but is not, ln 2.
     #[allow(clippy::approx_constant)]
@@ -80,7 +82,7 @@ fn fast_exp2(y: f32x8) -> f32x8 {
         p = p * f + f32x8::splat(c);
     }
     let p = p * f + f32x8::ONE;
-    let scale: f32x8 = cast((n.round_int() + i32x8::splat(127)) << 23);
+    let scale: f32x8 = cast((n + i32x8::splat(127)) << 23);
     let out = p * scale;
     y.simd_le(f32x8::splat(-126.0)).select(f32x8::ZERO, out)
 }
