@@ -14,8 +14,14 @@
 #![allow(non_snake_case)] // N as in the lecture.
 
 use super::lanes::V3;
-use super::pow::fast_exp2;
-use crate::surface::{FLOOR_STEPS, HeightKind, Heightfield, Hit, Normals, Ray};
+use super::plane::{bits, lanes_of, near_enough};
+use super::pow::{PowMethod, fast_exp2};
+use super::shader::{Shader, f3};
+use super::sphere::Hit8;
+use super::traced::frame_origin;
+use crate::camera::{Camera, Projection};
+use crate::scene::{Object, Scene};
+use crate::surface::{FLOOR_STEPS, HeightKind, Heightfield, Normals, Ray};
 use glam::DVec3;
 use std::f64::consts::TAU;
 use wide::f32x8;
@@ -60,9 +66,11 @@ enum Terms {
     Waves(Vec<WaveF>),
 }
 
-/// A bumps or waves heightfield ready to be marched in lanes, in a frame at `origin`
-/// with the world's axes.
-pub(super) struct MarchLanes<'a> {
+/// A bumps or waves heightfield ready to be marched in lanes, in a frame at the middle of
+/// its box with the world's axes, with the lights moved into it.
+pub(super) struct MarchF<'a> {
+    pub shader: Shader,
+    /// The surface, for lanes left to f64.
     hf: &'a Heightfield,
     origin: DVec3,
     terms: Terms,
@@ -74,8 +82,20 @@ pub(super) struct MarchLanes<'a> {
     /// E and E′: bounds of the rounding of f and of f′ in f32.
     e_f: f32,
     e_df: f32,
-    /// Brackets narrower than this (in t) are a hit.
+    /// Newton steps shorter than this (in t) end the refinement.
     tolerance: f32,
+    /// The bounding box in the frame: its upper corner (the lower one is −`top` in x and
+    /// y, `bottom` in z).
+    top: [f32; 3],
+    bottom: f32,
+    /// The eye relative to the origin and the camera's axes, in the frame.
+    eye: [f32; 3],
+    forward: [f32; 3],
+    right: [f32; 3],
+    up: [f32; 3],
+    /// A bound of the rounding of the box's entry and exit and of a hit's position: hits
+    /// this close to the domain's edges are left to f64.
+    slack: f32,
 }
 
 /// h − base and ∇h at eight points.
@@ -85,14 +105,23 @@ struct Height {
     gy: f32x8,
 }
 
-impl<'a> MarchLanes<'a> {
-    /// `hf` marched in lanes in a frame at `origin`, if it is bumps or waves with
-    /// analytic normals (everything else is marched in f64).
+impl<'a> MarchF<'a> {
+    /// The heightfield `hf` of `object` in `scene`, whose image plane is `plane_size`
+    /// across (world units, or tan units in perspective) at most, if it is marched in
+    /// lanes: bumps or waves with analytic normals, the eye near enough ([`near_enough`]).
     #[must_use]
-    pub fn new(hf: &'a Heightfield, origin: DVec3) -> Option<MarchLanes<'a>> {
-        if hf.normals() != Normals::Analytic {
+    pub fn new(
+        scene: &Scene,
+        object: &'a Object,
+        hf: &'a Heightfield,
+        pow: PowMethod,
+        plane_size: f64,
+    ) -> Option<MarchF<'a>> {
+        let camera = scene.camera;
+        if hf.normals() != Normals::Analytic || !near_enough(&camera, object, hf) {
             return None;
         }
+        let origin = frame_origin(&object.surface);
         let at = origin.truncate();
         let (terms, size) = match hf.kind() {
             HeightKind::Bumps(bumps) => {
@@ -143,7 +172,13 @@ impl<'a> MarchLanes<'a> {
         let base = hf.base() - origin.z;
         let e_f = f64::from(MARGIN * EPS) * (R * (1.0 + 2.0 * K) + base.abs() + 2.0 * size);
         let e_df = f64::from(MARGIN * EPS) * (1.0 + 2.0 * K + 2.0 * M * R);
-        Some(MarchLanes {
+        let (lo, hi) = hf.z_range();
+        let half = 0.5 * (hf.max() - hf.min());
+        let eye = camera.eye - origin;
+        // Entry and exit are rounded at up to |o| + |t·d| ≤ 2·(|eye| + R + plane size).
+        let slack = f64::from(MARGIN * EPS) * 4.0 * (eye.length() + R + plane_size);
+        Some(MarchF {
+            shader: Shader::new(scene, &|v| v, origin, &object.material, pow),
             hf,
             origin,
             terms,
@@ -153,6 +188,13 @@ impl<'a> MarchLanes<'a> {
             e_f: e_f as f32,
             e_df: e_df as f32,
             tolerance: (1e-6 * R) as f32,
+            top: [half.x as f32, half.y as f32, (hi - origin.z) as f32],
+            bottom: (lo - origin.z) as f32,
+            eye: f3(eye),
+            forward: f3(camera.forward),
+            right: f3(camera.right),
+            up: f3(camera.up),
+            slack: slack as f32,
         })
     }
 
@@ -194,41 +236,105 @@ impl<'a> MarchLanes<'a> {
         }
     }
 
-    /// The first hits with t > 0 of the first `lanes` rays, as the f64 march finds them:
-    /// `visit(lane, hit)`.
-    pub fn hits(&self, rays: &[Ray; 8], lanes: usize, visit: &mut impl FnMut(usize, Hit)) {
-        let mut o = [[0f32; 8]; 3];
-        let mut d = [[0f32; 8]; 3];
-        let mut len = [0f32; 8];
-        let mut entry = [f64::NAN; 8];
-        for (k, ray) in rays.iter().enumerate().take(lanes) {
-            let Some((t0, t1)) = self.hf.clip(ray) else { continue };
-            let p = ray.at(t0) - self.origin;
-            for c in 0..3 {
-                (o[c][k], d[c][k]) = (p[c] as f32, ray.dir[c] as f32);
-            }
-            (len[k], entry[k]) = ((t1 - t0) as f32, t0);
+    /// Eight rays at image-plane x (lanes) and y, in the frame: orthographic from the image
+    /// plane along forward, perspective from the eye through forward + x·right + y·up.
+    fn rays(&self, camera: &Camera, x: f32x8, y: f32) -> (V3, V3) {
+        let (e, f) = (V3::splat(self.eye), V3::splat(self.forward));
+        let (right, up) = (V3::splat(self.right), V3::splat(self.up));
+        let across = right.scale(x).add(&up.scale(f32x8::splat(y)));
+        match camera.projection {
+            Projection::Orthographic { .. } => (e.add(&across), f),
+            Projection::Perspective { .. } => (e, f.add(&across).normalized()),
         }
-        if entry.iter().all(|t| t.is_nan()) {
-            return;
+    }
+
+    /// The heightfield's hits of a block of samples at image-plane x (lanes) and y; lanes
+    /// left to f64 are intersected with `ray(lane)` ([`Heightfield::intersect`]). `None`
+    /// if no lane hits.
+    pub fn hits(
+        &self,
+        camera: &Camera,
+        x: f32x8,
+        y: f32,
+        lanes: usize,
+        ray: &impl Fn(usize) -> Ray,
+    ) -> Option<Hit8> {
+        let (o, d) = self.rays(camera, x, y);
+        self.hits_of(&o, &d, lanes, camera, ray)
+    }
+
+    /// The hits of the first `lanes` rays o + t·d (frame coordinates): see [`MarchF::hits`].
+    fn hits_of(
+        &self,
+        o: &V3,
+        d: &V3,
+        lanes: usize,
+        camera: &Camera,
+        ray: &impl Fn(usize) -> Ray,
+    ) -> Option<Hit8> {
+        let used = (1u32 << lanes) - 1;
+        let (t0, t1) = self.clip(o, d);
+        // The interval widened by the slack, so that it holds the f64 path's.
+        let slack = f32x8::splat(self.slack);
+        let t0 = (t0 - slack).max(f32x8::ZERO);
+        let t1 = t1 + slack;
+        let live = t0.simd_le(t1) & bits(used);
+        if live.to_bitmask() & used == 0 {
+            return None;
         }
-        let (o, d) = (V3::from_lanes(&o), V3::from_lanes(&d));
-        let live = f32x8::new(entry.map(|t| if t.is_nan() { 0.0 } else { 1.0 })).simd_gt(f32x8::ZERO);
-        let out = self.march(&o, &d, f32x8::new(len), live);
-        let (hit, miss) = (out.hit.to_bitmask(), out.miss.to_bitmask());
-        let (s, gx, gy) = (out.s.to_array(), out.gx.to_array(), out.gy.to_array());
-        for (k, ray) in rays.iter().enumerate().take(lanes) {
-            if entry[k].is_nan() || miss & (1 << k) != 0 {
-                continue;
-            }
-            if hit & (1 << k) != 0 {
-                let t = entry[k] + f64::from(s[k]);
-                let normal = DVec3::new(-f64::from(gx[k]), -f64::from(gy[k]), 1.0).normalize();
-                visit(k, Hit { t, point: ray.at(t), normal, patch: None });
-            } else if let Some(hit) = self.hf.intersect(ray) {
-                visit(k, hit);
+        let entry = o.add(&d.scale(t0));
+        let out = self.march(&entry, d, (t1 - t0).max(f32x8::ZERO), live);
+        let t = t0 + out.s;
+        let P = o.add(&d.scale(t));
+        // A hit this close to the domain's edges may be in or out on the f64 path.
+        let inside = (f32x8::splat(self.top[0] - self.slack) - P.x.abs()).simd_gt(f32x8::ZERO)
+            & (f32x8::splat(self.top[1] - self.slack) - P.y.abs()).simd_gt(f32x8::ZERO);
+        let hit = out.hit & inside;
+        let mut mask = hit.to_bitmask() & used;
+        let mut undecided = live.to_bitmask() & !(hit | out.miss).to_bitmask() & used;
+        let N = V3 { x: -out.gx, y: -out.gy, z: f32x8::ONE }.normalized();
+        let V = d.scale(f32x8::splat(-1.0));
+        if undecided == 0 {
+            return (mask != 0).then(|| Hit8 { mask: bits(mask), depth: t, d2: f32x8::ZERO, N, P, V });
+        }
+        // The undecided lanes, as the f64 path decides them.
+        let (mut depth, mut Nv, mut Pv, mut Vv) = (t.to_array(), lanes_of(&N), lanes_of(&P), lanes_of(&V));
+        while undecided != 0 {
+            let k = undecided.trailing_zeros() as usize;
+            undecided &= undecided - 1;
+            let Some(h) = self.hf.intersect(&ray(k)) else { continue };
+            mask |= 1 << k;
+            depth[k] = h.t as f32;
+            let (n, p, v) = (f3(h.normal), f3(h.point - self.origin), f3(camera.view_vector(h.point)));
+            for axis in 0..3 {
+                (Nv[axis][k], Pv[axis][k], Vv[axis][k]) = (n[axis], p[axis], v[axis]);
             }
         }
+        (mask != 0).then(|| Hit8 {
+            mask: bits(mask),
+            depth: f32x8::new(depth),
+            d2: f32x8::ZERO,
+            N: V3::from_lanes(&Nv),
+            P: V3::from_lanes(&Pv),
+            V: V3::from_lanes(&Vv),
+        })
+    }
+
+    /// Where the rays o + t·d enter and leave the bounding box (t0 > t1 where they miss
+    /// it), t ≥ 0.
+    fn clip(&self, o: &V3, d: &V3) -> (f32x8, f32x8) {
+        let (mut t0, mut t1) = (f32x8::ZERO, f32x8::splat(f32::INFINITY));
+        let bounds = [(-self.top[0], self.top[0]), (-self.top[1], self.top[1]), (self.bottom, self.top[2])];
+        for ((lo, hi), (o, d)) in bounds.into_iter().zip([(o.x, d.x), (o.y, d.y), (o.z, d.z)]) {
+            // A direction along the slab gives ±∞ or (on its face) ±∞ too: never NaN.
+            let tiny = f32x8::splat(1e-30);
+            let d = (d.abs().simd_lt(tiny)).select(d.simd_lt(f32x8::ZERO).select(-tiny, tiny), d);
+            let inv = f32x8::ONE / d;
+            let (a, b) = ((f32x8::splat(lo) - o) * inv, (f32x8::splat(hi) - o) * inv);
+            t0 = t0.fast_max(a.fast_min(b));
+            t1 = t1.fast_min(a.fast_max(b));
+        }
+        (t0, t1)
     }
 
     /// The march of eight rays p = o + s·d, s ∈ [0, len], in the lanes `live` (a mask).
@@ -355,8 +461,11 @@ fn half_diagonal(hf: &Heightfield) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::surface::{Bump, Wave};
+    use crate::lighting::Material;
+    use crate::scene::{ImageSettings, Shading};
+    use crate::surface::{Bump, Surface, Wave};
     use glam::DVec2;
+    use std::cell::Cell;
 
     /// The grazing waves of `benches/scenes/grazing-waves.toml`.
     fn waves() -> Heightfield {
@@ -377,6 +486,7 @@ mod tests {
         Heightfield::new(HeightKind::Waves(waves), 0.0, DVec2::splat(-4.0), DVec2::splat(4.0))
     }
 
+    /// The bumps of `scenes/bumps.toml`.
     fn bumps() -> Heightfield {
         let b = |x, y, height, width| Bump { center: DVec2::new(x, y), height, width };
         let bumps = vec![
@@ -388,67 +498,91 @@ mod tests {
         Heightfield::new(HeightKind::Bumps(bumps), 0.0, DVec2::splat(-3.0), DVec2::splat(3.0))
     }
 
-    /// n × n rays from `eye` fanning over `spread` radians around the direction to
-    /// `target`, 8 to a block.
-    fn blocks(eye: DVec3, target: DVec3, spread: f64, n: usize) -> Vec<[Ray; 8]> {
-        let forward = (target - eye).normalize();
-        let right = forward.cross(DVec3::Z).normalize();
-        let up = right.cross(forward);
-        let mut out = Vec::new();
-        for j in 0..n {
-            for i in 0..n / 8 {
-                out.push(std::array::from_fn(|k| {
-                    let u = ((i * 8 + k) as f64 / n as f64 - 0.5) * spread;
-                    let v = (j as f64 / n as f64 - 0.5) * spread;
-                    Ray { origin: eye, dir: (forward + u * right + v * up).normalize() }
-                }));
-            }
+    /// `hf` alone, seen from `eye` towards `target`.
+    fn scene(hf: Heightfield, eye: DVec3, target: DVec3, projection: Projection) -> Scene {
+        let camera = Camera::look_at(eye, target, DVec3::Z, projection).unwrap();
+        let object = Object {
+            surface: Surface::Heightfield(hf),
+            material: Material::default(),
+            shading: Shading::Phong,
+        };
+        Scene {
+            model: crate::lighting::SpecularModel::BlinnPhong,
+            ambient: DVec3::ZERO,
+            background: DVec3::ZERO,
+            image: ImageSettings::default(),
+            camera,
+            objects: vec![object],
+            lights: Vec::new(),
         }
-        out
     }
 
-    /// Ray by ray, the lanes hit where the f64 march does, with the same normal, and miss
-    /// where it misses: the largest differences in t and N, the hits, and the hits left
-    /// to f64.
-    fn compare(hf: &Heightfield, eye: DVec3, target: DVec3, spread: f64) -> (f64, f64, usize, usize) {
-        let (lo, hi) = hf.z_range();
-        let march = MarchLanes::new(hf, (0.5 * (hf.min() + hf.max())).extend(0.5 * (lo + hi))).unwrap();
-        let (mut dt, mut dn, mut hits, mut undecided) = (0f64, 0f64, 0, 0);
-        for rays in blocks(eye, target, spread, 256) {
-            let mut got = [None; 8];
-            march.hits(&rays, 8, &mut |k, h| got[k] = Some(h));
-            for (k, ray) in rays.iter().enumerate() {
-                match (got[k], hf.intersect(ray)) {
-                    (None, None) => {}
-                    (Some(g), Some(w)) => {
-                        hits += 1;
-                        undecided += usize::from(g == w);
-                        dt = dt.max((g.t - w.t).abs());
-                        dn = dn.max((g.normal - w.normal).length());
-                    }
-                    (g, w) => panic!("{ray:?}: lanes {g:?}, f64 {w:?}"),
+    /// Over n × n rays of the view, 8 to a block, every lane hits or misses as the f64
+    /// march does: the largest differences in t and N, the hits, and the lanes left to f64.
+    fn compare(scene: &Scene, n: usize) -> (f64, f64, usize, usize) {
+        let Surface::Heightfield(hf) = &scene.objects[0].surface else { unreachable!() };
+        let camera = scene.camera;
+        let h = camera.projection.plane_height();
+        let march = MarchF::new(scene, &scene.objects[0], hf, PowMethod::Fast, h).unwrap();
+        let (mut dt, mut dn, mut hits) = (0f64, 0f64, 0);
+        let in_f64 = Cell::new(0);
+        let step = h / n as f64;
+        for j in 0..n {
+            let y = h * (0.5 - (j as f64 + 0.5) / n as f64);
+            for b in 0..n / 8 {
+                let x_first = h * ((b as f64 * 8.0 + 0.5) / n as f64 - 0.5);
+                let ray = |k: usize| camera.ray((x_first + k as f64 * step) / h, y / h, 1.0);
+                let counted = |k: usize| {
+                    in_f64.set(in_f64.get() + 1);
+                    ray(k)
+                };
+                let x = f32x8::new(std::array::from_fn(|k| (x_first + k as f64 * step) as f32));
+                let got = march.hits(&camera, x, y as f32, 8, &counted);
+                let mask = got.as_ref().map_or(0, |g| g.mask.to_bitmask());
+                for k in 0..8 {
+                    let want = hf.intersect(&ray(k));
+                    assert_eq!(mask & (1 << k) != 0, want.is_some(), "x {x_first} + {k}·{step}, y {y}");
+                    let (Some(w), Some(g)) = (want, got.as_ref()) else { continue };
+                    hits += 1;
+                    dt = dt.max((f64::from(g.depth.to_array()[k]) - w.t).abs());
+                    let n = DVec3::new(
+                        f64::from(g.N.x.to_array()[k]),
+                        f64::from(g.N.y.to_array()[k]),
+                        f64::from(g.N.z.to_array()[k]),
+                    );
+                    dn = dn.max((n - w.normal).length());
                 }
             }
         }
-        (dt, dn, hits, undecided)
+        (dt, dn, hits, in_f64.get())
     }
 
+    /// Grazing waves in perspective and orthographically: the same hits as the f64 march
+    /// (t to f32 rounding of the eye's distance, N within 10⁻⁴), few lanes left to f64.
     #[test]
     fn grazing_waves_hit_where_the_f64_march_does() {
-        let (dt, dn, hits, undecided) =
-            compare(&waves(), DVec3::new(0.0, -4.5, 0.35), DVec3::new(0.0, 0.0, 0.05), 0.9);
-        eprintln!("{hits} hits, {undecided} left to f64, t within {dt:e}, N within {dn:e}");
-        assert!(dt < 1e-5 && dn < 1e-4);
-        assert!(hits > 30000 && undecided < hits / 50);
+        let target = DVec3::new(0.0, 0.0, 0.05);
+        for projection in
+            [Projection::Perspective { fov_y: 0.87 }, Projection::Orthographic { view_height: 3.0 }]
+        {
+            let scene = scene(waves(), DVec3::new(0.0, -4.5, 0.35), target, projection);
+            let (dt, dn, hits, in_f64) = compare(&scene, 256);
+            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
+            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
+            assert!(hits > 10000 && in_f64 < hits / 50, "{in_f64} of {hits} in f64");
+        }
     }
 
+    /// Bumps from above and from low down: as for the waves.
     #[test]
     fn bumps_hit_where_the_f64_march_does() {
-        for (eye, spread) in [(DVec3::new(0.0, -6.5, 4.0), 0.8), (DVec3::new(0.0, -6.0, 0.6), 0.9)] {
-            let (dt, dn, hits, undecided) = compare(&bumps(), eye, DVec3::new(0.0, 0.0, 0.2), spread);
-            eprintln!("{hits} hits, {undecided} left to f64, t within {dt:e}, N within {dn:e}");
-            assert!(dt < 1e-5 && dn < 1e-4);
-            assert!(hits > 10000 && undecided < hits / 50);
+        let target = DVec3::new(0.0, 0.0, 0.2);
+        for eye in [DVec3::new(0.0, -6.5, 4.0), DVec3::new(0.0, -6.0, 0.6)] {
+            let scene = scene(bumps(), eye, target, Projection::Perspective { fov_y: 0.8 });
+            let (dt, dn, hits, in_f64) = compare(&scene, 256);
+            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
+            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
+            assert!(hits > 10000 && in_f64 < hits / 50, "{in_f64} of {hits} in f64");
         }
     }
 }

@@ -35,6 +35,7 @@ use crate::scene::{Antialias, Scene};
 use crate::surface::{Ray, Surface};
 use glam::DVec3;
 use lanes::lane_x;
+use march::MarchF;
 use plane::PlaneF;
 use rayon::prelude::*;
 use shader::{Shader, f3};
@@ -114,6 +115,7 @@ struct Plan<'a> {
     camera: Camera,
     spheres: Vec<SphereF<'a>>,
     planes: Vec<PlaneF<'a>>,
+    marched: Vec<MarchF<'a>>,
     traced: Vec<TracedF<'a>>,
     options: FastOptions,
     background: [f32; 3],
@@ -168,10 +170,19 @@ impl<'a> Plan<'a> {
                         .map(|hf| PlaneF::new(scene, o, hf, options.pow, plane_height * w / h))
                 })
                 .collect(),
+            marched: scene
+                .objects
+                .iter()
+                .filter_map(|o| march_in_lanes(scene, o, options.pow, plane_height * w / h))
+                .collect(),
             traced: scene
                 .objects
                 .iter()
-                .filter(|o| !is_sphere(o) && plane_in_lanes(&camera, o).is_none())
+                .filter(|o| {
+                    !is_sphere(o)
+                        && plane_in_lanes(&camera, o).is_none()
+                        && march_in_lanes(scene, o, options.pow, plane_height * w / h).is_none()
+                })
                 .map(|o| TracedF::new(scene, o, options.pow))
                 .collect(),
             options,
@@ -242,7 +253,7 @@ impl<'a> Plan<'a> {
         let (lo, hi) = self.span(x0, y);
         let mut i = lo;
         while i < hi {
-            if !self.traced.is_empty() && crate::limits::work::over_budget() {
+            if !(self.traced.is_empty() && self.marched.is_empty()) && crate::limits::work::over_budget() {
                 break;
             }
             let lanes = (hi - i).min(8);
@@ -273,7 +284,7 @@ impl<'a> Plan<'a> {
     /// or with objects other than analytic spheres).
     fn span(&self, x0: f64, y: f64) -> (usize, usize) {
         let w = self.scene.image.width as usize;
-        let only_spheres = self.traced.is_empty() && self.planes.is_empty();
+        let only_spheres = self.traced.is_empty() && self.planes.is_empty() && self.marched.is_empty();
         if !matches!(self.camera.projection, Projection::Orthographic { .. }) || !only_spheres {
             return (0, w);
         }
@@ -322,6 +333,12 @@ impl<'a> Plan<'a> {
                 continue;
             };
             any |= nearer_take_colour(&p.shader, &hit, &mut colour, &mut best);
+        }
+        for m in &self.marched {
+            let Some(hit) = m.hits(&self.camera, x, y as f32, lanes, &|k| self.ray(pass, first + k)) else {
+                continue;
+            };
+            any |= nearer_take_colour(&m.shader, &hit, &mut colour, &mut best);
         }
         any.then_some(BlockColour { colour, depth: best })
     }
@@ -486,6 +503,19 @@ fn plane_in_lanes<'o>(
         {
             Some(h)
         }
+        _ => None,
+    }
+}
+
+/// A bumps or waves heightfield marched in f32 lanes ([`MarchF::new`] says which).
+fn march_in_lanes<'a>(
+    scene: &'a Scene,
+    o: &'a crate::scene::Object,
+    pow: PowMethod,
+    plane_size: f64,
+) -> Option<MarchF<'a>> {
+    match &o.surface {
+        Surface::Heightfield(h) => MarchF::new(scene, o, h, pow, plane_size),
         _ => None,
     }
 }

@@ -167,13 +167,13 @@ impl<'a> PlaneF<'a> {
 }
 
 /// The lanes of a bit mask as an f32x8 mask (all bits set where set).
-fn bits(mask: u32) -> f32x8 {
+pub(super) fn bits(mask: u32) -> f32x8 {
     let on = f32::from_bits(u32::MAX);
     f32x8::new(std::array::from_fn(|k| if mask & (1 << k) != 0 { on } else { 0.0 }))
 }
 
 /// A V3's lanes as arrays, per axis.
-fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
+pub(super) fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
     [v.x.to_array(), v.y.to_array(), v.z.to_array()]
 }
 

@@ -5,7 +5,6 @@
 #![allow(non_snake_case)] // N, P, V as in the lecture.
 
 use super::lanes::V3;
-use super::march::MarchLanes;
 use super::poly::PolyLanes;
 use super::pow::PowMethod;
 use super::shader::{Shader, f3};
@@ -23,8 +22,6 @@ pub(super) struct TracedF<'a> {
     colouring: Colouring<'a>,
     /// A polygonal sphere's faces in f32, to place a block's rays on them.
     lanes: Option<PolyLanes<'a>>,
-    /// Bumps and waves, marched in f32 lanes.
-    march: Option<MarchLanes<'a>>,
 }
 
 /// How a hit gets its colour.
@@ -74,21 +71,16 @@ impl<'a> TracedF<'a> {
             Surface::Polygonal(p) => Some(PolyLanes::new(p)),
             _ => None,
         };
-        let march = match &object.surface {
-            Surface::Heightfield(h) => MarchLanes::new(h, frame_origin(&object.surface)),
-            _ => None,
-        };
-        TracedF { surface: &object.surface, colouring, lanes, march }
+        TracedF { surface: &object.surface, colouring, lanes }
     }
 
     /// The first hits with t > 0 of the first `lanes` rays, as on the f64 path (a
     /// polygonal sphere's a block at a time, [`PolyLanes::hits`], starting with the face
     /// `hint`): `visit(lane, hit)`.
     pub fn hits(&self, rays: &[Ray; 8], lanes: usize, hint: &mut usize, visit: &mut impl FnMut(usize, Hit)) {
-        match (&self.lanes, &self.march) {
-            (Some(poly), _) => poly.hits(rays, lanes, hint, visit),
-            (None, Some(march)) => march.hits(rays, lanes, visit),
-            (None, None) => {
+        match &self.lanes {
+            Some(poly) => poly.hits(rays, lanes, hint, visit),
+            None => {
                 for (k, ray) in rays.iter().enumerate().take(lanes) {
                     if let Some(hit) = self.surface.intersect(ray) {
                         visit(k, hit);
