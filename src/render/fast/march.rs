@@ -60,10 +60,56 @@ struct WaveF {
     amplitude: f32,
 }
 
+/// A heightmap's bicubic patches in the frame: grid coordinates
+/// (gx, gy) = ((x + half_x)·sx, (half_y − y)·sy), and per patch c[a][b] at 4a + b of
+/// Σ c[a][b]·tx^a·ty^b.
+struct PatchesF {
+    cols: usize,
+    rows: usize,
+    coefficients: Vec<[f32; 16]>,
+    half: [f32; 2],
+    sx: f32,
+    sy: f32,
+}
+
 /// What h is in the frame.
 enum Terms {
     Bumps(Vec<BumpF>),
     Waves(Vec<WaveF>),
+    Patches(PatchesF),
+}
+
+impl PatchesF {
+    /// h − base and ∇h at p: each lane's patch gathered, then Horner's rule in lanes
+    /// (as [`crate::surface::Heightfield`] evaluates its bicubic).
+    fn height(&self, p: &V3) -> Height {
+        let gx = (p.x + f32x8::splat(self.half[0])) * f32x8::splat(self.sx);
+        let gy = (f32x8::splat(self.half[1]) - p.y) * f32x8::splat(self.sy);
+        let (gxa, gya) = (gx.to_array(), gy.to_array());
+        let mut c = [[0f32; 8]; 16];
+        let (mut tx, mut ty) = ([0f32; 8], [0f32; 8]);
+        for k in 0..8 {
+            // Truncation is the floor here (negatives and NaN become 0).
+            let col = (gxa[k].max(0.0) as usize).min(self.cols - 1);
+            let row = (gya[k].max(0.0) as usize).min(self.rows - 1);
+            let patch = &self.coefficients[row * self.cols + col];
+            for (lanes, value) in c.iter_mut().zip(patch) {
+                lanes[k] = *value;
+            }
+            (tx[k], ty[k]) = (gxa[k] - col as f32, gya[k] - row as f32);
+        }
+        let (tx, ty) = (f32x8::new(tx), f32x8::new(ty));
+        let c = c.map(f32x8::new);
+        let (two, three) = (f32x8::splat(2.0), f32x8::splat(3.0));
+        let r: [f32x8; 4] =
+            std::array::from_fn(|b| ((c[12 + b] * tx + c[8 + b]) * tx + c[4 + b]) * tx + c[b]);
+        let dr: [f32x8; 4] =
+            std::array::from_fn(|b| (three * c[12 + b] * tx + two * c[8 + b]) * tx + c[4 + b]);
+        let h = ((r[3] * ty + r[2]) * ty + r[1]) * ty + r[0];
+        let hx = ((dr[3] * ty + dr[2]) * ty + dr[1]) * ty + dr[0];
+        let hy = (three * r[3] * ty + two * r[2]) * ty + r[1];
+        Height { h, gx: hx * f32x8::splat(self.sx), gy: -hy * f32x8::splat(self.sy) }
+    }
 }
 
 /// A bumps or waves heightfield ready to be marched in lanes, in a frame at the middle of
@@ -164,7 +210,22 @@ impl<'a> MarchF<'a> {
                     .sum::<f64>();
                 (Terms::Waves(f), size)
             }
-            _ => return None,
+            HeightKind::Image(map) => {
+                let ((cols, rows), c) = hf.patches()?;
+                let (half, size) = (0.5 * (hf.max() - hf.min()), hf.max() - hf.min());
+                let patches = PatchesF {
+                    cols,
+                    rows,
+                    coefficients: c.iter().map(|p| p.map(|c| c as f32)).collect(),
+                    half: [half.x as f32, half.y as f32],
+                    sx: ((map.width - 1) as f64 / size.x) as f32,
+                    sy: ((map.height - 1) as f64 / size.y) as f32,
+                };
+                // Horner's rule rounds at most about Σ|c| times the unit roundoff per step.
+                let most = c.iter().map(|p| p.iter().map(|c| c.abs()).sum::<f64>()).fold(0.0, f64::max);
+                (Terms::Patches(patches), 4.0 * most)
+            }
+            HeightKind::Plane => return None,
         };
         let K = hf.lipschitz();
         let M = hf.curvature()?;
@@ -224,6 +285,7 @@ impl<'a> MarchF<'a> {
                     gy += c * f32x8::splat(w.ky);
                 }
             }
+            Terms::Patches(m) => return m.height(p),
         }
         Height { h, gx, gy }
     }
@@ -233,6 +295,7 @@ impl<'a> MarchF<'a> {
         match &self.terms {
             Terms::Bumps(b) => b.len() as u64,
             Terms::Waves(w) => w.len() as u64,
+            Terms::Patches(_) => 16,
         }
     }
 
@@ -498,6 +561,15 @@ mod tests {
         Heightfield::new(HeightKind::Bumps(bumps), 0.0, DVec2::splat(-3.0), DVec2::splat(3.0))
     }
 
+    /// A 9 × 7 heightmap of `tests/integration/fast_paths.rs`, on [−2, 2]².
+    fn heightmap() -> Heightfield {
+        let samples = (0..63)
+            .map(|i| ((i % 9) as f32 * 0.7).sin().abs() * ((i / 9) as f32 * 0.9).cos().abs())
+            .collect();
+        let map = crate::surface::HeightMap { width: 9, height: 7, samples, scale: 0.4 };
+        Heightfield::new(HeightKind::Image(map), 0.1, DVec2::splat(-2.0), DVec2::splat(2.0))
+    }
+
     /// `hf` alone, seen from `eye` towards `target`.
     fn scene(hf: Heightfield, eye: DVec3, target: DVec3, projection: Projection) -> Scene {
         let camera = Camera::look_at(eye, target, DVec3::Z, projection).unwrap();
@@ -583,6 +655,25 @@ mod tests {
             eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
             assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
             assert!(hits > 10000 && in_f64 < hits / 50, "{in_f64} of {hits} in f64");
+        }
+    }
+
+    /// A heightmap from above, from low down and orthographically: as for the waves.
+    #[test]
+    fn heightmaps_hit_where_the_f64_march_does() {
+        let target = DVec3::new(0.0, 0.0, 0.2);
+        for (eye, projection) in [
+            (DVec3::new(0.5, -5.0, 3.5), Projection::Perspective { fov_y: 0.8 }),
+            (DVec3::new(0.0, -5.0, 0.5), Projection::Perspective { fov_y: 0.8 }),
+            (DVec3::new(-3.0, -4.0, 2.0), Projection::Orthographic { view_height: 5.0 }),
+        ] {
+            let scene = scene(heightmap(), eye, target, projection);
+            let (dt, dn, hits, in_f64) = compare(&scene, 256);
+            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
+            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
+            // Passes close over a crest where M (the largest over the map) allows only steps
+            // below the floor go to f64: a few in a hundred.
+            assert!(hits > 5000 && in_f64 < hits / 20, "{in_f64} of {hits} in f64");
         }
     }
 }

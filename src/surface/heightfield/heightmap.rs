@@ -205,6 +205,12 @@ impl Bicubic {
 }
 
 impl Bicubic {
+    /// Per patch, row-major, c[a][b] at index 4a + b.
+    #[must_use]
+    pub fn coefficients(&self) -> &[[f64; 16]] {
+        &self.coefficients
+    }
+
     /// Patches along each axis: (columns, rows).
     #[must_use]
     pub fn cells(&self) -> (usize, usize) {

@@ -272,6 +272,15 @@ impl Heightfield {
         Some(grid.bounds.iter().fold(0.0, |m, c| m.max(c.m)))
     }
 
+    /// A heightmap's interpolant, where it is kept as one bicubic per grid cell: (columns,
+    /// rows) and per cell, row-major from the image's top row, c[a][b] at index 4a + b of
+    /// h − base = Σ c[a][b]·tx^a·ty^b, (tx, ty) ∈ [0, 1]² the place in the cell in grid
+    /// units (column, row: rows grow towards −y).
+    #[must_use]
+    pub fn patches(&self) -> Option<((usize, usize), &[[f64; 16]])> {
+        self.bicubic.as_ref().map(|b| (b.cells(), b.coefficients()))
+    }
+
     /// h − base and ∇h at p.
     #[must_use]
     fn height_and_gradient(&self, p: DVec2) -> (f64, DVec2) {
