@@ -211,7 +211,8 @@ impl<'a> MarchF<'a> {
                 (Terms::Waves(f), size)
             }
             HeightKind::Image(map) => {
-                let ((cols, rows), c) = hf.patches()?;
+                let patches = hf.patches()?;
+                let ((cols, rows), c) = (patches.cells, patches.coefficients);
                 let (half, size) = (0.5 * (hf.max() - hf.min()), hf.max() - hf.min());
                 let patches = PatchesF {
                     cols,

@@ -88,6 +88,15 @@ pub enum HeightKind {
     Image(HeightMap),
 }
 
+/// A heightmap's bicubic patches ([`Heightfield::patches`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Patches<'a> {
+    /// (columns, rows).
+    pub cells: (usize, usize),
+    /// Per cell, row-major, c[a][b] at index 4a + b.
+    pub coefficients: &'a [[f64; 16]],
+}
+
 /// How a heightfield's shading normal is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Normals {
@@ -277,8 +286,8 @@ impl Heightfield {
     /// h − base = Σ c[a][b]·tx^a·ty^b, (tx, ty) ∈ [0, 1]² the place in the cell in grid
     /// units (column, row: rows grow towards −y).
     #[must_use]
-    pub fn patches(&self) -> Option<((usize, usize), &[[f64; 16]])> {
-        self.bicubic.as_ref().map(|b| (b.cells(), b.coefficients()))
+    pub fn patches(&self) -> Option<Patches<'_>> {
+        self.bicubic.as_ref().map(|b| Patches { cells: b.cells(), coefficients: b.coefficients() })
     }
 
     /// h − base and ∇h at p.
