@@ -409,6 +409,7 @@ impl<'a> MarchF<'a> {
         // |f′| ≤ |d_z| + K·|d_xy| and |f″| ≤ M·|d_xy|².
         let slope = d.z.abs() + f32x8::splat(self.K) * d_xy;
         let curvature = (f32x8::splat(self.M) * d_xy * d_xy).max(f32x8::splat(1e-30));
+        let (inv_slope, inv_curvature) = (f32x8::ONE / slope, f32x8::ONE / curvature);
         let floor = len / f32x8::splat(FLOOR_STEPS as f32);
         let min_crossing = slope * f32x8::splat(MIN_CROSSING_SLOPE);
         let tolerance = f32x8::splat(self.tolerance);
@@ -435,34 +436,31 @@ impl<'a> MarchF<'a> {
             }
             let (g, dg) = (sign * f, sign * df);
 
-            // Newton's step, and where it is a hit: once the step is within the tolerance,
-            // where f′ is steep enough for rounding not to move the root far.
             let q = g / dg;
             let newton = s - q;
-            let converged = q.abs().simd_le(tolerance);
-            let steep = dg.abs().simd_ge(min_crossing);
-            let take = |done: f32x8, out: &mut Lanes| {
-                let hit = done & steep;
-                out.hit |= hit;
-                out.s = hit.select(newton, out.s);
-                out.gx = hit.select(height.gx, out.gx);
-                out.gy = hit.select(height.gy, out.gy);
-            };
-
-            // Refining lanes: done once converged; else the bracket narrows where f32 knows
-            // the sign.
-            take(refining & converged, &mut out);
-            refining &= !converged;
-            a = (refining & g.simd_gt(e_f)).select(s, a);
-            b = (refining & g.simd_lt(-e_f)).select(s, b);
 
             // After a crossing step the upper bound says f changed sign, whatever f32 finds:
-            // exactly one root since the last point, f monotone in between.
+            // exactly one root since the last point, f monotone in between: the lane refines
+            // that bracket. In a bracket, Newton's step goes inside it (else to its middle)
+            // and the bracket narrows where f32 knows the sign.
             let landed = marching & crossed;
-            take(landed & converged, &mut out);
-            b = landed.select(s, b);
-            refining |= landed & !converged;
             marching &= !landed;
+            refining |= landed;
+            b = landed.select(s, b);
+            a = (refining & g.simd_gt(e_f)).select(s, a);
+            b = (refining & g.simd_lt(-e_f)).select(s, b);
+            // The root is Newton's point once the step is within the tolerance (∇h, taken
+            // at s, is then that at the root to M·tolerance).
+            let converged = q.abs().simd_le(tolerance);
+            // A hit where f′ is steep enough for rounding not to move the root far; the
+            // others are undecided.
+            let done = refining & converged;
+            let hit = done & dg.abs().simd_ge(min_crossing);
+            out.hit |= hit;
+            out.s = hit.select(newton, out.s);
+            out.gx = hit.select(height.gx, out.gx);
+            out.gy = hit.select(height.gy, out.gy);
+            refining &= !done;
 
             // Marching lanes: within rounding of the surface (or across it) without a
             // crossing step, f32 cannot tell whether the ray touches it: undecided. At the
@@ -475,15 +473,17 @@ impl<'a> MarchF<'a> {
 
             // The steps: the safe one (Lipschitz or Taylor lower bound), or the crossing one
             // to where the Taylor upper bound reaches 0 while f′ < 0 surely.
-            let g_lo = (g - e_f).max(zero);
+            // (No lane's values are NaN here: plain min and max.)
+            let g_lo = (g - e_f).fast_max(zero);
             let (dg_lo, g_hi, dg_hi) = (dg - e_df, g + e_f, dg + e_df);
-            let lipschitz = g_lo / slope;
+            let lipschitz = g_lo * inv_slope;
             let root = (dg_lo * dg_lo + two * curvature * g_lo).sqrt();
-            let taylor = dg_lo.simd_ge(zero).select((dg_lo + root) / curvature, two * g_lo / (root - dg_lo));
-            let safe = lipschitz.max(taylor) * f32x8::splat(1.0 - STEP_SLACK);
+            let taylor =
+                dg_lo.simd_ge(zero).select((dg_lo + root) * inv_curvature, two * g_lo / (root - dg_lo));
+            let safe = lipschitz.fast_max(taylor) * f32x8::splat(1.0 - STEP_SLACK);
             let discriminant = dg_hi * dg_hi - two * curvature * g_hi;
             let crossing =
-                f32x8::splat(2.0 * (1.0 + STEP_SLACK)) * g_hi / (discriminant.max(zero).sqrt() - dg_hi);
+                f32x8::splat(2.0 * (1.0 + STEP_SLACK)) * g_hi / (discriminant.fast_max(zero).sqrt() - dg_hi);
             crossed =
                 marching & dg_hi.simd_lt(zero) & discriminant.simd_ge(zero) & (s + crossing).simd_le(len);
             // A safe step below the f64 march's floor: that march would take the floor step
@@ -491,8 +491,8 @@ impl<'a> MarchF<'a> {
             let stepping = marching & !crossed & safe.simd_ge(floor);
             marching = crossed | stepping;
 
+            let next = crossed.select(s + crossing, (s + safe).fast_min(len));
             let bracketed = newton.simd_gt(a) & newton.simd_lt(b);
-            let next = crossed.select(s + crossing, (s + safe).min(len));
             let next = refining.select(bracketed.select(newton, (a + b) * f32x8::splat(0.5)), next);
             if !(marching | refining).any() {
                 break;
