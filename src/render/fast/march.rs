@@ -41,7 +41,7 @@ const MIN_CROSSING_SLOPE: f32 = 0.02;
 const STEP_SLACK: f32 = 1e-5;
 
 /// One Gaussian bump h·exp(k·|p − c|²) = h·2^(k₂·|p − c|²) in the frame, k = −1/(2w²),
-/// k₂ = k·log₂e.
+/// k₂ = k·log₂e; where the exponent is below `cut` in all lanes, it is left out.
 #[derive(Clone, Copy, Debug)]
 struct BumpF {
     cx: f32,
@@ -49,6 +49,7 @@ struct BumpF {
     height: f32,
     k: f32,
     k2: f32,
+    cut: f32,
 }
 
 /// One wave A·sin(κ·p + φ) in the frame, κ = 2π/λ · direction.
@@ -169,7 +170,7 @@ impl<'a> MarchF<'a> {
         }
         let origin = frame_origin(&object.surface);
         let at = origin.truncate();
-        let (terms, size) = match hf.kind() {
+        let (mut terms, size) = match hf.kind() {
             HeightKind::Bumps(bumps) => {
                 let f = bumps
                     .iter()
@@ -181,6 +182,7 @@ impl<'a> MarchF<'a> {
                             height: b.height as f32,
                             k: (-0.5 / (b.width * b.width)) as f32,
                             k2: (-0.5 / (b.width * b.width) * std::f64::consts::LOG2_E) as f32,
+                            cut: f32::NEG_INFINITY,
                         }
                     })
                     .collect();
@@ -233,7 +235,17 @@ impl<'a> MarchF<'a> {
         let R = half_diagonal(hf);
         let base = hf.base() - origin.z;
         let e_f = f64::from(MARGIN * EPS) * (R * (1.0 + 2.0 * K) + base.abs() + 2.0 * size);
-        let e_df = f64::from(MARGIN * EPS) * (1.0 + 2.0 * K + 2.0 * M * R);
+        let mut e_df = f64::from(MARGIN * EPS) * (1.0 + 2.0 * K + 2.0 * M * R);
+        let mut e_f = e_f;
+        if let (Terms::Bumps(f), HeightKind::Bumps(bumps)) = (&mut terms, hf.kind()) {
+            // Bumps whose value and slope are below a quarter of the margins over all of it
+            // (shared by all of them) are left out where a block is: the margins grow by that.
+            let n = bumps.len() as f64;
+            for (f, b) in f.iter_mut().zip(bumps) {
+                f.cut = negligible_exponent(b, e_f / (4.0 * n), e_df / (4.0 * n)) as f32;
+            }
+            (e_f, e_df) = (1.25 * e_f, 1.25 * e_df);
+        }
         let (lo, hi) = hf.z_range();
         let half = 0.5 * (hf.max() - hf.min());
         let eye = camera.eye - origin;
@@ -268,7 +280,11 @@ impl<'a> MarchF<'a> {
                 for b in bumps {
                     let dx = p.x - f32x8::splat(b.cx);
                     let dy = p.y - f32x8::splat(b.cy);
-                    let e = f32x8::splat(b.height) * fast_exp2(f32x8::splat(b.k2) * (dx * dx + dy * dy));
+                    let y = f32x8::splat(b.k2) * (dx * dx + dy * dy);
+                    if y.simd_gt(f32x8::splat(b.cut)).none() {
+                        continue;
+                    }
+                    let e = f32x8::splat(b.height) * fast_exp2(y);
                     h += e;
                     let w = f32x8::splat(2.0 * b.k) * e;
                     gx += w * dx;
@@ -515,6 +531,21 @@ struct Lanes {
     gy: f32x8,
 }
 
+/// The exponent y of a bump h·2^y (y = k₂·r²) below which its value |h|·2^y is within
+/// `value` and its slope |h|·2|k|·r·2^y within `slope`: where r ≥ w, both fall as r grows.
+fn negligible_exponent(b: &crate::surface::Bump, value: f64, slope: f64) -> f64 {
+    let h = b.height.abs();
+    let k = 0.5 / (b.width * b.width);
+    let k2 = k * std::f64::consts::LOG2_E;
+    // r ≥ w: y ≤ −k₂·w² = −½·log₂e.
+    let mut y = (value / h).log2().min(-0.5 * std::f64::consts::LOG2_E);
+    while h * 2.0 * k * (y / -k2).sqrt() * y.exp2() > slope {
+        y -= 0.5;
+    }
+    // f32 rounding of y itself: a step further out.
+    y - 1.0
+}
+
 /// Half the diagonal of the heightfield's bounding box: points of it are at most this far
 /// from the frame's origin.
 fn half_diagonal(hf: &Heightfield) -> f64 {
@@ -675,6 +706,31 @@ mod tests {
             // Passes close over a crest where M (the largest over the map) allows only steps
             // below the floor go to f64: a few in a hundred.
             assert!(hits > 5000 && in_f64 < hits / 20, "{in_f64} of {hits} in f64");
+        }
+    }
+
+    /// A bump is left out only where its value and slope are within their bounds: at the
+    /// cut and beyond it, sampled out to 10 cut radii; and the cut is not far beyond where
+    /// they reach their bounds.
+    #[test]
+    fn bumps_are_left_out_only_where_negligible() {
+        for (height, width, value, slope) in
+            [(0.8, 0.6, 1e-6, 1e-6), (-0.3, 0.05, 1e-5, 1e-7), (40.0, 3.0, 1e-4, 1e-3)]
+        {
+            let b = Bump { center: DVec2::ZERO, height, width };
+            let y = negligible_exponent(&b, value, slope);
+            let k = 0.5 / (width * width);
+            let r_cut = (y / -(k * std::f64::consts::LOG2_E)).sqrt();
+            for i in 0..=1000 {
+                let r = r_cut * (1.0 + 9.0 * f64::from(i) / 1000.0);
+                let e = (-k * r * r).exp();
+                assert!(height.abs() * e <= value, "value at r = {r}");
+                assert!(height.abs() * 2.0 * k * r * e <= slope, "slope at r = {r}");
+            }
+            // Two units of the exponent closer in, one of the bounds no longer holds.
+            let r = ((y + 2.0) / -(k * std::f64::consts::LOG2_E)).sqrt();
+            let e = (-k * r * r).exp();
+            assert!(height.abs() * e > value || height.abs() * 2.0 * k * r * e > slope, "{y}");
         }
     }
 }
