@@ -9,7 +9,7 @@ mod heightfield;
 mod polysphere;
 mod sphere;
 
-pub use heightfield::{Bump, FLOOR_STEPS, HeightKind, HeightMap, Heightfield, Normals, Wave};
+pub use heightfield::{Bump, FLOOR_STEPS, HeightKind, HeightMap, Heightfield, Normals, RegionBounds, Wave};
 pub use polysphere::{Face, FaceForms, PolySphere};
 pub use sphere::Sphere;
 

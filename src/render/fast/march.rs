@@ -22,10 +22,12 @@ use super::traced::frame_origin;
 use crate::camera::{Camera, Projection};
 use crate::scene::{Object, Scene};
 use crate::surface::{FLOOR_STEPS, HeightKind, Heightfield, Normals, Ray};
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use std::f64::consts::TAU;
 use wide::f32x8;
 
+/// The most grid cells a block's bounds are gathered from ([`MarchF::narrow`]).
+const REGION_CELLS: usize = 64;
 /// f32's unit roundoff.
 const EPS: f32 = f32::EPSILON * 0.5;
 /// The rounding margins E and E′, in units of EPS × the sizes that enter f and f′: a
@@ -362,8 +364,11 @@ impl<'a> MarchF<'a> {
         if live.to_bitmask() & used == 0 {
             return None;
         }
+        // The f64 march's floor on a step, from its path through the whole box.
+        let floor = (t1 - t0).max(f32x8::ZERO) * f32x8::splat((1.0 / FLOOR_STEPS) as f32);
+        let (t0, t1, bounds) = self.narrow(o, d, t0, t1, live);
         let entry = o.add(&d.scale(t0));
-        let out = self.march(&entry, d, (t1 - t0).max(f32x8::ZERO), live);
+        let out = self.march(&entry, d, (t1 - t0).max(f32x8::ZERO), live, floor, bounds);
         let t = t0 + out.s;
         let P = o.add(&d.scale(t));
         // A hit this close to the domain's edges may be in or out on the f64 path.
@@ -400,6 +405,45 @@ impl<'a> MarchF<'a> {
         })
     }
 
+    /// The lanes' paths [t0, t1] through the box narrowed to where they can meet the
+    /// surface, and the bounds [K, M] to march them with: from the grid's cells under the
+    /// rectangle that holds every live lane's path (at most [`REGION_CELLS`] of them; else,
+    /// and for waves, the paths and the domain's bounds as they are).
+    fn narrow(&self, o: &V3, d: &V3, t0: f32x8, t1: f32x8, live: f32x8) -> (f32x8, f32x8, [f32; 2]) {
+        let global = (t0, t1, [self.K, self.M]);
+        // A wave's cells bound it about as the whole domain does: nothing to gain there.
+        if matches!(self.terms, Terms::Waves(_)) {
+            return global;
+        }
+        let (p0, p1) = (o.add(&d.scale(t0)), o.add(&d.scale(t1)));
+        let live = live.to_bitmask();
+        let lowest = |a: f32x8, b: f32x8| {
+            let m = a.fast_min(b).to_array();
+            (0..8).filter(|k| live & (1 << k) != 0).map(|k| m[k]).fold(f32::INFINITY, f32::min)
+        };
+        let highest = |a: f32x8, b: f32x8| {
+            let m = a.fast_max(b).to_array();
+            (0..8).filter(|k| live & (1 << k) != 0).map(|k| m[k]).fold(f32::NEG_INFINITY, f32::max)
+        };
+        let slack = f64::from(self.slack);
+        let at = self.origin.truncate();
+        let lo = DVec2::new(f64::from(lowest(p0.x, p1.x)), f64::from(lowest(p0.y, p1.y))) + at - slack;
+        let hi = DVec2::new(f64::from(highest(p0.x, p1.x)), f64::from(highest(p0.y, p1.y))) + at + slack;
+        let Some(b) = self.hf.bounds_over(lo, hi, REGION_CELLS) else { return global };
+        // The z slab of those bounds, widened by twice the margin of f (so that a ray
+        // entering through its top is surely above the surface) and by the slack as the box is.
+        let widen = 2.0 * f64::from(self.e_f);
+        let (z_lo, z_hi) = ((b.lo - widen - self.origin.z) as f32, (b.hi + widen - self.origin.z) as f32);
+        let tiny = f32x8::splat(1e-30);
+        let dz = (d.z.abs().simd_lt(tiny)).select(d.z.simd_lt(f32x8::ZERO).select(-tiny, tiny), d.z);
+        let inv = f32x8::ONE / dz;
+        let (a, c) = ((f32x8::splat(z_lo) - o.z) * inv, (f32x8::splat(z_hi) - o.z) * inv);
+        let slack = f32x8::splat(self.slack);
+        let t0 = t0.fast_max(a.fast_min(c) - slack);
+        let t1 = t1.fast_min(a.fast_max(c) + slack);
+        (t0, t1, [(b.k * (1.0 + 1e-6)) as f32, (b.m * (1.0 + 1e-6)) as f32])
+    }
+
     /// Where the rays o + t·d enter and leave the bounding box (t0 > t1 where they miss
     /// it), t ≥ 0.
     fn clip(&self, o: &V3, d: &V3) -> (f32x8, f32x8) {
@@ -418,15 +462,15 @@ impl<'a> MarchF<'a> {
     }
 
     /// The march of eight rays p = o + s·d, s ∈ [0, len], in the lanes `live` (a mask).
-    fn march(&self, o: &V3, d: &V3, len: f32x8, live: f32x8) -> Lanes {
+    fn march(&self, o: &V3, d: &V3, len: f32x8, live: f32x8, floor: f32x8, bounds: [f32; 2]) -> Lanes {
         let zero = f32x8::ZERO;
         let (e_f, e_df) = (f32x8::splat(self.e_f), f32x8::splat(self.e_df));
         let d_xy = (d.x * d.x + d.y * d.y).sqrt();
         // |f′| ≤ |d_z| + K·|d_xy| and |f″| ≤ M·|d_xy|².
-        let slope = d.z.abs() + f32x8::splat(self.K) * d_xy;
-        let curvature = (f32x8::splat(self.M) * d_xy * d_xy).max(f32x8::splat(1e-30));
+        let [K, M] = bounds;
+        let slope = d.z.abs() + f32x8::splat(K) * d_xy;
+        let curvature = (f32x8::splat(M) * d_xy * d_xy).max(f32x8::splat(1e-30));
         let (inv_slope, inv_curvature) = (f32x8::ONE / slope, f32x8::ONE / curvature);
-        let floor = len / f32x8::splat(FLOOR_STEPS as f32);
         let min_crossing = slope * f32x8::splat(MIN_CROSSING_SLOPE);
         let tolerance = f32x8::splat(self.tolerance);
         let two = f32x8::splat(2.0);

@@ -65,6 +65,26 @@ impl CellGrid {
         CellGrid { nx, ny, cell, bounds }
     }
 
+    /// The bounds of the cells that the rectangle [lo, hi] overlaps (of the cell at the
+    /// domain's edge where it reaches beyond), or `None` where that is more than
+    /// `max_cells` cells. `min` is the domain's lower corner.
+    pub fn over(&self, min: DVec2, lo: DVec2, hi: DVec2, max_cells: usize) -> Option<CellBounds> {
+        // Truncation is the floor here (negatives and NaN become 0).
+        let index = |x: f64, cell: f64, n: usize| (((x / cell).max(0.0)) as usize).min(n - 1);
+        let (i0, i1) = (index(lo.x - min.x, self.cell.x, self.nx), index(hi.x - min.x, self.cell.x, self.nx));
+        let (j0, j1) = (index(lo.y - min.y, self.cell.y, self.ny), index(hi.y - min.y, self.cell.y, self.ny));
+        if (i1 + 1 - i0) * (j1 + 1 - j0) > max_cells {
+            return None;
+        }
+        let mut b = CellBounds { lo: f64::INFINITY, hi: f64::NEG_INFINITY, k: 0.0, m: 0.0 };
+        for row in self.bounds[j0 * self.nx..=j1 * self.nx + i1].chunks(self.nx) {
+            for c in &row[i0..=i1.min(row.len() - 1)] {
+                (b.lo, b.hi, b.k, b.m) = (b.lo.min(c.lo), b.hi.max(c.hi), b.k.max(c.k), b.m.max(c.m));
+            }
+        }
+        Some(b)
+    }
+
     /// The grid for any kind but the plane, or `None`.
     pub fn for_kind(kind: &HeightKind, base: f64, min: DVec2, max: DVec2) -> Option<CellGrid> {
         match kind {

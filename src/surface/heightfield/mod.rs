@@ -88,6 +88,19 @@ pub enum HeightKind {
     Image(HeightMap),
 }
 
+/// Bounds of h over a part of the domain ([`Heightfield::bounds_over`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionBounds {
+    /// h ≥ lo there (base included).
+    pub lo: f64,
+    /// h ≤ hi there (base included).
+    pub hi: f64,
+    /// |∇h| ≤ k there.
+    pub k: f64,
+    /// ‖∇²h‖ ≤ m there.
+    pub m: f64,
+}
+
 /// A heightmap's bicubic patches ([`Heightfield::patches`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Patches<'a> {
@@ -288,6 +301,14 @@ impl Heightfield {
     #[must_use]
     pub fn patches(&self) -> Option<Patches<'_>> {
         self.bicubic.as_ref().map(|b| Patches { cells: b.cells(), coefficients: b.coefficients() })
+    }
+
+    /// Bounds of h over the rectangle [lo, hi] from the grid's cells that it overlaps, or
+    /// `None` for a plane or where it overlaps more than `max_cells` cells.
+    #[must_use]
+    pub fn bounds_over(&self, lo: DVec2, hi: DVec2, max_cells: usize) -> Option<RegionBounds> {
+        let b = self.grid.as_ref()?.over(self.min, lo, hi, max_cells)?;
+        Some(RegionBounds { lo: b.lo, hi: b.hi, k: b.k, m: b.m })
     }
 
     /// h − base and ∇h at p.

@@ -351,3 +351,37 @@ fn thin_heightmaps_are_hit_at_the_first_root() {
         assert!(hits > 20, "{w}×{h}: {hits} hits");
     }
 }
+
+/// Bounds over a rectangle hold for h, |∇h| and the Hessian's norm (by differences) at
+/// points inside it, lie within the domain's heights and are tighter somewhere; a
+/// rectangle over more cells than allowed gets none.
+#[test]
+fn bounds_over_a_rectangle_hold_inside_it() {
+    for hf in [bumps(), waves(), image()] {
+        let (z_lo, z_hi) = hf.z_range();
+        let mut tighter = false;
+        for i in 0..200 {
+            let k = f64::from(i);
+            let c = DVec2::new((k * 0.37).sin() * 1.6, (k * 0.53).cos() * 1.2);
+            let half = DVec2::new(0.05 + 0.2 * (k * 0.7).sin().abs(), 0.02 + 0.3 * (k * 0.3).cos().abs());
+            let Some(b) = hf.bounds_over(c - half, c + half, 64) else { continue };
+            assert!(b.lo >= z_lo - 1e-12 && b.hi <= z_hi + 1e-12, "[{}, {}] in [{z_lo}, {z_hi}]", b.lo, b.hi);
+            tighter |= b.hi - b.lo < 0.5 * (z_hi - z_lo);
+            for j in 0..50 {
+                let s = f64::from(j);
+                let p = c + half * DVec2::new((s * 0.9).sin(), (s * 1.3).cos()) * 0.999;
+                if p.cmplt(hf.min()).any() || p.cmpgt(hf.max()).any() {
+                    continue;
+                }
+                let z = hf.height(p);
+                assert!(z >= b.lo - 1e-12 && z <= b.hi + 1e-12, "{z} not in [{}, {}]", b.lo, b.hi);
+                assert!(hf.gradient(p).length() <= b.k + 1e-9, "slope at {p}");
+                let e = 1e-5;
+                let dx = (hf.gradient(p + DVec2::X * e) - hf.gradient(p - DVec2::X * e)) / (2.0 * e);
+                assert!(dx.length() <= b.m * (1.0 + 1e-4) + 1e-6, "curvature at {p}");
+            }
+        }
+        assert!(tighter, "some rectangle bounds h tighter than the domain");
+        assert!(hf.bounds_over(hf.min(), hf.max(), 3).is_none(), "more than 3 cells");
+    }
+}
