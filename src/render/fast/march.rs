@@ -468,8 +468,17 @@ impl<'a> MarchF<'a> {
         let d_xy = (d.x * d.x + d.y * d.y).sqrt();
         // |f′| ≤ |d_z| + K·|d_xy| and |f″| ≤ M·|d_xy|².
         let [K, M] = bounds;
-        let slope = d.z.abs() + f32x8::splat(K) * d_xy;
-        let curvature = (f32x8::splat(M) * d_xy * d_xy).max(f32x8::splat(1e-30));
+        let (slope, curvature) = match &self.terms {
+            // Along a ray, a wave A·sin(κ·p + φ) has slope A·(κ·d)·cos and curvature
+            // A·(κ·d)²·sin: bounds per ray, the tighter the more the ray runs along the crests.
+            Terms::Waves(waves) => waves.iter().fold((d.z.abs(), zero), |(k, m), w| {
+                let along = (f32x8::splat(w.kx) * d.x + f32x8::splat(w.ky) * d.y).abs();
+                let a = f32x8::splat(w.amplitude.abs() * (1.0 + 1e-5));
+                (k + a * along, m + a * along * along)
+            }),
+            _ => (d.z.abs() + f32x8::splat(K) * d_xy, f32x8::splat(M) * d_xy * d_xy),
+        };
+        let curvature = curvature.max(f32x8::splat(1e-30));
         let (inv_slope, inv_curvature) = (f32x8::ONE / slope, f32x8::ONE / curvature);
         let min_crossing = slope * f32x8::splat(MIN_CROSSING_SLOPE);
         let tolerance = f32x8::splat(self.tolerance);
