@@ -1,5 +1,6 @@
 //! Eight 3-vectors in f32 lanes, one per pixel of a block.
 
+use crate::camera::{Camera, Projection};
 use wide::f32x8;
 
 /// 0, 1, …, 7: the lane index.
@@ -9,6 +10,36 @@ const LANES: f32x8 = f32x8::new([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
 #[must_use]
 pub(super) fn lane_x(first: f64, step: f64) -> f32x8 {
     f32x8::splat(first as f32) + LANES * f32x8::splat(step as f32)
+}
+
+/// The camera's axes in f32, world coordinates: forward, right, up.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Axes {
+    pub forward: [f32; 3],
+    pub right: [f32; 3],
+    pub up: [f32; 3],
+}
+
+impl Axes {
+    /// `camera`'s axes.
+    #[must_use]
+    pub fn of(camera: &Camera) -> Axes {
+        let f = |v: glam::DVec3| [v.x as f32, v.y as f32, v.z as f32];
+        Axes { forward: f(camera.forward), right: f(camera.right), up: f(camera.up) }
+    }
+
+    /// Eight camera rays at image-plane x (lanes) and y in world axes, from `eye` (the eye
+    /// relative to some origin): orthographic from the image plane along forward,
+    /// perspective from the eye through forward + x·right + y·up, at unit length.
+    #[must_use]
+    pub fn rays(&self, projection: Projection, eye: [f32; 3], x: f32x8, y: f32) -> (V3, V3) {
+        let (e, f) = (V3::splat(eye), V3::splat(self.forward));
+        let across = V3::splat(self.right).scale(x).add(&V3::splat(self.up).scale(f32x8::splat(y)));
+        match projection {
+            Projection::Orthographic { .. } => (e.add(&across), f),
+            Projection::Perspective { .. } => (e, f.add(&across).normalized()),
+        }
+    }
 }
 
 /// Eight 3-vectors, one per lane.

@@ -13,13 +13,13 @@
 //! [`MAX_EVALUATIONS`] evaluations — is marched in f64 by the f64 path's own code instead.
 #![allow(non_snake_case)] // N as in the lecture.
 
-use super::lanes::V3;
+use super::lanes::{Axes, V3};
 use super::plane::{bits, lanes_of, near_enough};
 use super::pow::{PowMethod, fast_exp2};
 use super::shader::{Shader, f3};
 use super::sphere::Hit8;
 use super::traced::frame_origin;
-use crate::camera::{Camera, Projection};
+use crate::camera::Camera;
 use crate::scene::{Object, Scene};
 use crate::surface::{FLOOR_STEPS, HeightKind, Heightfield, Normals, Ray};
 use glam::{DVec2, DVec3};
@@ -137,11 +137,10 @@ pub(super) struct MarchF<'a> {
     /// y, `bottom` in z).
     top: [f32; 3],
     bottom: f32,
-    /// The eye relative to the origin and the camera's axes, in the frame.
+    /// The eye relative to the origin and the camera's axes (the frame's axes are the
+    /// world's).
     eye: [f32; 3],
-    forward: [f32; 3],
-    right: [f32; 3],
-    up: [f32; 3],
+    axes: Axes,
     /// A bound of the rounding of the box's entry and exit and of a hit's position: hits
     /// this close to the domain's edges are left to f64.
     slack: f32,
@@ -267,9 +266,7 @@ impl<'a> MarchF<'a> {
             top: [half.x as f32, half.y as f32, (hi - origin.z) as f32],
             bottom: (lo - origin.z) as f32,
             eye: f3(eye),
-            forward: f3(camera.forward),
-            right: f3(camera.right),
-            up: f3(camera.up),
+            axes: Axes::of(&camera),
             slack: slack as f32,
         })
     }
@@ -318,18 +315,6 @@ impl<'a> MarchF<'a> {
         }
     }
 
-    /// Eight rays at image-plane x (lanes) and y, in the frame: orthographic from the image
-    /// plane along forward, perspective from the eye through forward + x·right + y·up.
-    fn rays(&self, camera: &Camera, x: f32x8, y: f32) -> (V3, V3) {
-        let (e, f) = (V3::splat(self.eye), V3::splat(self.forward));
-        let (right, up) = (V3::splat(self.right), V3::splat(self.up));
-        let across = right.scale(x).add(&up.scale(f32x8::splat(y)));
-        match camera.projection {
-            Projection::Orthographic { .. } => (e.add(&across), f),
-            Projection::Perspective { .. } => (e, f.add(&across).normalized()),
-        }
-    }
-
     /// The heightfield's hits of a block of samples at image-plane x (lanes) and y; lanes
     /// left to f64 are intersected with `ray(lane)` ([`Heightfield::intersect`]). `None`
     /// if no lane hits.
@@ -341,7 +326,7 @@ impl<'a> MarchF<'a> {
         lanes: usize,
         ray: &impl Fn(usize) -> Ray,
     ) -> Option<Hit8> {
-        let (o, d) = self.rays(camera, x, y);
+        let (o, d) = self.axes.rays(camera.projection, self.eye, x, y);
         self.hits_of(&o, &d, lanes, camera, ray)
     }
 
@@ -609,6 +594,7 @@ fn half_diagonal(hf: &Heightfield) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::camera::Projection;
     use crate::lighting::Material;
     use crate::scene::{ImageSettings, Shading};
     use crate::surface::{Bump, Surface, Wave};

@@ -34,7 +34,7 @@ use crate::limits::work::Meter;
 use crate::scene::{Antialias, Scene};
 use crate::surface::{Ray, Surface};
 use glam::DVec3;
-use lanes::lane_x;
+use lanes::{Axes, lane_x};
 use march::MarchF;
 use plane::PlaneF;
 use rayon::prelude::*;
@@ -117,6 +117,10 @@ struct Plan<'a> {
     planes: Vec<PlaneF<'a>>,
     marched: Vec<MarchF<'a>>,
     traced: Vec<TracedF<'a>>,
+    /// Per traced object, the eye relative to its bounding sphere's centre and the
+    /// sphere's radius with a margin: blocks whose rays all pass it by skip the object.
+    traced_spheres: Vec<([f32; 3], f32)>,
+    axes: Axes,
     options: FastOptions,
     background: [f32; 3],
     background_bytes: [u8; 4],
@@ -151,6 +155,23 @@ struct BlockColour {
 
 impl<'a> Plan<'a> {
     fn new(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
+        let mut plan = Self::objects(scene, options);
+        plan.traced_spheres = plan
+            .traced
+            .iter()
+            .map(|t| {
+                let (centre, radius) = t.bounding_sphere();
+                let eye = plan.camera.eye - centre;
+                // f32 rays are off the f64 path's by about 10⁻⁷ of the distance travelled.
+                let margin = 1e-4 * (eye.length() + radius) + 1e-3 * radius;
+                (f3(eye), (radius + margin) as f32)
+            })
+            .collect();
+        plan
+    }
+
+    /// The plan's frame and objects.
+    fn objects(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
         let camera = scene.camera;
         let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
         let plane_height = camera.projection.plane_height();
@@ -185,6 +206,8 @@ impl<'a> Plan<'a> {
                 })
                 .map(|o| TracedF::new(scene, o, options.pow))
                 .collect(),
+            traced_spheres: Vec::new(),
+            axes: Axes::of(&camera),
             options,
             background: f3(bg),
             background_bytes,
@@ -260,7 +283,7 @@ impl<'a> Plan<'a> {
             let x_first = x0 + i as f64 * self.step[0];
             let mut block =
                 self.block(pass, i, lanes, x_first, y, edges.as_deref_mut().map(|e| (e, i as u32, lanes)));
-            if !self.traced.is_empty() {
+            if !self.traced.is_empty() && self.may_meet_traced(x_first, y) {
                 block = self.traced_block(block, pass, i, lanes, hints);
             }
             if let Some(BlockColour { colour, depth }) = block {
@@ -349,6 +372,18 @@ impl<'a> Plan<'a> {
             Projection::Orthographic { .. } => orthographic_hit(s, x_first, y, self.step[0]),
             Projection::Perspective { .. } => perspective_hit(s, lane_x(x_first, self.step[0]), y as f32),
         }
+    }
+
+    /// Whether a block's rays (samples at image-plane x_first + k·step, y) may meet a traced
+    /// object: whether any passes within the margin of one's bounding sphere.
+    fn may_meet_traced(&self, x_first: f64, y: f64) -> bool {
+        let x = lane_x(x_first, self.step[0]);
+        self.traced_spheres.iter().any(|&(eye, radius)| {
+            let (o, d) = self.axes.rays(self.camera.projection, eye, x, y as f32);
+            let along = d.dot(&o);
+            let perp = o.sub(&d.scale(along));
+            perp.dot(&perp).simd_le(f32x8::splat(radius * radius)).any()
+        })
     }
 
     /// Adds the polygonal spheres and heightfields to a block: each lane's ray intersected
@@ -627,5 +662,82 @@ mod tests {
                 assert_eq!(plan.ray(pass, i as usize), want, "pixel ({i}, {j}) sample ({k}, {l})");
             }
         }
+    }
+
+    /// The bounding-sphere test never drops a block with a lane that meets a traced
+    /// object (polygonal spheres near the view's edges and far off, a far heightfield),
+    /// under both projections, and drops most blocks that miss.
+    #[test]
+    fn blocks_that_skip_traced_objects_miss_them() {
+        use crate::scene::{Object, Shading};
+        use crate::surface::{HeightKind, Heightfield, PolySphere, Sphere};
+        let poly = |x: f64, y: f64, z: f64, r: f64| Object {
+            surface: Surface::Polygonal(PolySphere::new(
+                Sphere { center: DVec3::new(x, y, z), radius: r },
+                12,
+                6,
+            )),
+            material: Material::default(),
+            shading: Shading::Phong,
+        };
+        let far_field = Object {
+            surface: Surface::Heightfield(Heightfield::new(
+                HeightKind::Bumps(vec![crate::surface::Bump {
+                    center: glam::DVec2::ZERO,
+                    height: 0.3,
+                    width: 0.5,
+                }]),
+                0.0,
+                glam::DVec2::new(-40.0, 590.0),
+                glam::DVec2::new(-39.0, 591.0),
+            )),
+            material: Material::default(),
+            shading: Shading::Phong,
+        };
+        let (mut skipped, mut blocks) = (0, 0);
+        for projection in
+            [Projection::Perspective { fov_y: 0.9 }, Projection::Orthographic { view_height: 4.0 }]
+        {
+            let camera =
+                Camera::look_at(DVec3::new(0.0, -6.0, 1.0), DVec3::ZERO, DVec3::Z, projection).unwrap();
+            let image = ImageSettings { width: 200, height: 120, samples: 1, ..ImageSettings::default() };
+            let scene = Scene {
+                model: crate::lighting::SpecularModel::BlinnPhong,
+                ambient: DVec3::ZERO,
+                background: DVec3::ZERO,
+                image,
+                camera,
+                objects: vec![
+                    poly(0.0, 0.0, 0.0, 0.7),
+                    poly(2.4, 1.0, 1.2, 0.5),
+                    poly(-0.3, 40.0, 3.0, 2.0),
+                    far_field.clone(),
+                ],
+                lights: Vec::new(),
+            };
+            let plan = Plan::new(&scene, FastOptions::default());
+            assert_eq!(plan.traced.len(), 4, "all four are traced");
+            for j in 0..image.height {
+                let v = 0.5 - (f64::from(j) + 0.5) / f64::from(image.height);
+                let pass = Pass { offset: 0.5, v, weight: 1.0 };
+                let u0 = pass.offset / f64::from(image.width) - 0.5;
+                let x0 = u0 * f64::from(image.width) * plan.step[0];
+                let y = pass.v * f64::from(image.height) * plan.step[1];
+                for i in (0..image.width as usize).step_by(8) {
+                    blocks += 1;
+                    if plan.may_meet_traced(x0 + i as f64 * plan.step[0], y) {
+                        continue;
+                    }
+                    skipped += 1;
+                    for k in i..(i + 8).min(image.width as usize) {
+                        let ray = plan.ray(pass, k);
+                        for o in &scene.objects {
+                            assert!(o.surface.intersect(&ray).is_none(), "pixel ({k}, {j}) {projection:?}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(skipped * 2 > blocks, "{skipped} of {blocks} blocks skipped");
     }
 }

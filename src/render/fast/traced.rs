@@ -132,6 +132,22 @@ impl<'a> TracedF<'a> {
     }
 }
 
+impl TracedF<'_> {
+    /// A sphere holding the object: a polygonal sphere's own (its faces lie inside it), or
+    /// the one round a heightfield's box.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (DVec3, f64) {
+        match self.surface {
+            Surface::Sphere(s) => (s.center, s.radius),
+            Surface::Polygonal(p) => (p.sphere.center, p.sphere.radius),
+            Surface::Heightfield(h) => {
+                let (lo, hi) = h.z_range();
+                (frame_origin(self.surface), 0.5 * (h.max() - h.min()).extend(hi - lo).length())
+            }
+        }
+    }
+}
+
 /// Where an object's shading frame is: the polygonal sphere's centre, or the middle of the
 /// heightfield's bounding box (what the range rule measures from the eye, too).
 #[must_use]
