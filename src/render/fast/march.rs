@@ -1,16 +1,22 @@
-//! Bumps and waves marched in f32 lanes, eight rays at a time, by the f64 march's own
-//! rules with rounding margins: f(s) = z(s) − h(x(s), y(s)) from where each ray enters
-//! the bounding box, steps that cannot pass a root (the larger of the Lipschitz step
-//! (|f| − E)/(|d_z| + K·|d_xy|) and the first zero of the Taylor lower bound, with
-//! K ≥ |∇h| and M ≥ ‖∇²h‖ over the whole domain), a step to where the Taylor upper bound
-//! reaches 0 while f surely still falls (exactly one root lies before it), then Newton's
-//! method inside that bracket. E bounds the rounding of f in f32 and E′ that of f′, so a
-//! sign or a bound that f32 states holds for the exact f too.
+//! Bumps, waves and heightmaps marched in f32 lanes, a block of eight camera rays at a
+//! time, in a frame at the middle of the bounding box with the world's axes, by the f64
+//! march's own rules with rounding margins: f(s) = z(s) − h(x(s), y(s)) from where each ray
+//! enters the box; steps that cannot pass a root (the larger of the Lipschitz step
+//! (|f| − E)/(|d_z| + K·|d_xy|) and the first zero of the Taylor lower bound); a step to
+//! where the Taylor upper bound reaches 0 while f surely still falls (exactly one root lies
+//! before it); then Newton's method inside that bracket. E bounds the rounding of f in f32
+//! and E′ that of f′, so a sign or a bound that f32 states holds for the exact f too.
 //!
-//! A lane that f32 cannot decide — a ray entering the box within E of the surface, a
-//! safe step below the f64 march's floor (where that march would step over what it
-//! cannot resolve), a hit where the ray is nearly tangent to the surface, or more than
-//! [`MAX_EVALUATIONS`] evaluations — is marched in f64 by the f64 path's own code instead.
+//! The bounds are as tight as is cheap: for waves, per ray (Σ A·|κ·d| and Σ A·(κ·d)²);
+//! for bumps and heightmaps, from the grid cells under the block's paths, whose height
+//! bounds also shorten the paths ([`MarchF::narrow`]). A bump negligible wherever a block's
+//! lanes are is left out of that evaluation; a heightmap's patch is gathered per lane.
+//!
+//! A lane that f32 cannot decide — a ray entering within E of the surface, a safe step
+//! below the f64 march's floor (where that march would step over what it cannot
+//! resolve), a hit where the ray is nearly tangent to the surface or near the domain's
+//! edge, or more than [`MAX_EVALUATIONS`] evaluations — is intersected by the f64 path's
+//! own code instead.
 #![allow(non_snake_case)] // N as in the lecture.
 
 use super::lanes::{Axes, V3};

@@ -3,13 +3,16 @@
 //! and no allocation per block (but for coverage-mode edge lists).
 //!
 //! Analytic spheres are intersected in f32 lanes in their own frames (`fast/sphere.rs`),
-//! and so are plane heightfields (`fast/plane.rs`, with the lanes f32 cannot decide left
-//! to f64). Polygonal spheres and other heightfields are intersected in f64 by the f64
-//! path's own code, so the geometry is the same bit for bit; their lighting is
-//! evaluated in f32 lanes too (`fast/traced.rs`). Lights are moved into each object's frame once
-//! per image, in f64. Work the scene does not use is skipped per 8-pixel block: no
-//! specular factor where k_s = 0, no attenuation where a1 = a2 = 0, no cone test without
-//! spots, and an orthographic row of spheres only visits the pixel span they can cover.
+//! and so are plane heightfields (`fast/plane.rs`); bumps, waves and heightmaps are
+//! marched in f32 lanes by the f64 march's rules with rounding margins (`fast/march.rs`).
+//! In each, the lanes f32 cannot decide are left to the f64 path's own code. Polygonal
+//! spheres find their faces in lanes and fall back to the f64 search (`fast/poly.rs`), and
+//! the heightfields the lanes do not take are intersected in f64; both are lit in f32
+//! lanes (`fast/traced.rs`), and a block whose rays all pass such an object's bounding
+//! sphere skips it. Lights are moved into each object's frame once per image, in f64.
+//! Work the scene does not use is skipped per 8-pixel block: no specular factor where
+//! k_s = 0, no attenuation where a1 = a2 = 0, no cone test without spots, and an
+//! orthographic row of spheres only visits the pixel span they can cover.
 //!
 //! The measured error of each choice here (f32, the pow and sRGB methods) against the f64
 //! reference is printed by `phongfig bench`.

@@ -1,7 +1,10 @@
-//! Polygonal spheres and heightfields other than planes (`plane.rs`) on the fast path.
-//! Each ray is intersected in f64 by the same code as on the f64 path (so the same hit,
-//! face and normal), and only the lighting is evaluated in f32 lanes; flat and Gouraud
-//! shading take the f64 path's per-face and per-vertex terms, computed once.
+//! Polygonal spheres, and heightfields that neither `plane.rs` nor `march.rs` takes (far
+//! from the eye, normals by finite differences, heightmaps too large for patches), on the
+//! fast path. A polygonal sphere's rays are placed on its faces in lanes where f32 is
+//! sure (`poly.rs`); every other ray is intersected in f64 by the same code as on the f64
+//! path (so the same hit, face and normal), and only the lighting is evaluated in f32
+//! lanes; flat and Gouraud shading take the f64 path's per-face and per-vertex terms,
+//! computed once.
 #![allow(non_snake_case)] // N, P, V as in the lecture.
 
 use super::lanes::V3;

@@ -106,7 +106,7 @@ pub struct RegionBounds {
 pub struct Patches<'a> {
     /// (columns, rows).
     pub cells: (usize, usize),
-    /// Per cell, row-major, c[a][b] at index 4a + b.
+    /// Per cell, row-major, c\[a\]\[b\] at index 4a + b.
     pub coefficients: &'a [[f64; 16]],
 }
 
@@ -295,8 +295,8 @@ impl Heightfield {
     }
 
     /// A heightmap's interpolant, where it is kept as one bicubic per grid cell: (columns,
-    /// rows) and per cell, row-major from the image's top row, c[a][b] at index 4a + b of
-    /// h − base = Σ c[a][b]·tx^a·ty^b, (tx, ty) ∈ [0, 1]² the place in the cell in grid
+    /// rows) and per cell, row-major from the image's top row, c\[a\]\[b\] at index 4a + b of
+    /// h − base = Σ c\[a\]\[b\]·tx^a·ty^b, (tx, ty) ∈ [0, 1]² the place in the cell in grid
     /// units (column, row: rows grow towards −y).
     #[must_use]
     pub fn patches(&self) -> Option<Patches<'_>> {
