@@ -32,8 +32,6 @@ use glam::{DVec2, DVec3};
 use std::f64::consts::TAU;
 use wide::f32x8;
 
-/// The most grid cells a block's bounds are gathered from ([`MarchF::narrow`]).
-const REGION_CELLS: usize = 64;
 /// f32's unit roundoff.
 const EPS: f32 = f32::EPSILON * 0.5;
 /// The rounding margins E and E′, in units of EPS × the sizes that enter f and f′: a
@@ -71,24 +69,25 @@ struct WaveF {
 
 /// A heightmap's bicubic patches in the frame: grid coordinates
 /// (gx, gy) = ((x + half_x)·sx, (half_y − y)·sy), and per patch c[a][b] at 4a + b of
-/// Σ c[a][b]·tx^a·ty^b.
-struct PatchesF {
+/// Σ c[a][b]·tx^a·ty^b (the heightfield's own, rounded to f32 as they are gathered: no
+/// copy of them per render).
+struct PatchesF<'a> {
     cols: usize,
     rows: usize,
-    coefficients: Vec<[f32; 16]>,
+    coefficients: &'a [[f64; 16]],
     half: [f32; 2],
     sx: f32,
     sy: f32,
 }
 
 /// What h is in the frame.
-enum Terms {
+enum Terms<'a> {
     Bumps(Vec<BumpF>),
     Waves(Vec<WaveF>),
-    Patches(PatchesF),
+    Patches(PatchesF<'a>),
 }
 
-impl PatchesF {
+impl PatchesF<'_> {
     /// h − base and ∇h at p: each lane's patch gathered, then Horner's rule in lanes
     /// (as [`crate::surface::Heightfield`] evaluates its bicubic).
     fn height(&self, p: &V3) -> Height {
@@ -103,7 +102,7 @@ impl PatchesF {
             let row = (gya[k].max(0.0) as usize).min(self.rows - 1);
             let patch = &self.coefficients[row * self.cols + col];
             for (lanes, value) in c.iter_mut().zip(patch) {
-                lanes[k] = *value;
+                lanes[k] = *value as f32;
             }
             (tx[k], ty[k]) = (gxa[k] - col as f32, gya[k] - row as f32);
         }
@@ -128,7 +127,7 @@ pub(super) struct MarchF<'a> {
     /// The surface, for lanes left to f64.
     hf: &'a Heightfield,
     origin: DVec3,
-    terms: Terms,
+    terms: Terms<'a>,
     /// The base height in the frame.
     base: f32,
     /// K ≥ |∇h| and M ≥ ‖∇²h‖ over the domain.
@@ -226,7 +225,7 @@ impl<'a> MarchF<'a> {
                 let patches = PatchesF {
                     cols,
                     rows,
-                    coefficients: c.iter().map(|p| p.map(|c| c as f32)).collect(),
+                    coefficients: c,
                     half: [half.x as f32, half.y as f32],
                     sx: ((map.width - 1) as f64 / size.x) as f32,
                     sy: ((map.height - 1) as f64 / size.y) as f32,
@@ -397,9 +396,9 @@ impl<'a> MarchF<'a> {
     }
 
     /// The lanes' paths [t0, t1] through the box narrowed to where they can meet the
-    /// surface, and the bounds [K, M] to march them with: from the grid's cells under the
-    /// rectangle that holds every live lane's path (at most [`REGION_CELLS`] of them; else,
-    /// and for waves, the paths and the domain's bounds as they are).
+    /// surface, and the bounds [K, M] to march them with: from the grid's cells (or blocks
+    /// of cells) under the rectangle that holds every live lane's path (for waves, the
+    /// paths and the domain's bounds as they are).
     fn narrow(&self, o: &V3, d: &V3, t0: f32x8, t1: f32x8, live: f32x8) -> (f32x8, f32x8, [f32; 2]) {
         let global = (t0, t1, [self.K, self.M]);
         // A wave's cells bound it about as the whole domain does: nothing to gain there.
@@ -420,7 +419,7 @@ impl<'a> MarchF<'a> {
         let at = self.origin.truncate();
         let lo = DVec2::new(f64::from(lowest(p0.x, p1.x)), f64::from(lowest(p0.y, p1.y))) + at - slack;
         let hi = DVec2::new(f64::from(highest(p0.x, p1.x)), f64::from(highest(p0.y, p1.y))) + at + slack;
-        let Some(b) = self.hf.bounds_over(lo, hi, REGION_CELLS) else { return global };
+        let Some(b) = self.hf.bounds_over(lo, hi) else { return global };
         // The z slab of those bounds, widened by twice the margin of f (so that a ray
         // entering through its top is surely above the surface) and by the slack as the box is.
         let widen = 2.0 * f64::from(self.e_f);

@@ -30,8 +30,56 @@ pub(super) struct CellGrid {
     /// Size of one cell.
     pub cell: DVec2,
     pub bounds: Vec<CellBounds>,
+    /// Coarser levels, halving each axis on its own: level (lx, ly) at index
+    /// ly·`x_levels` + lx holds the bounds of blocks of 2^lx × 2^ly cells, as (columns,
+    /// bounds); level (0, 0) is `bounds` and is not repeated here (its entry is empty).
+    levels: Vec<(usize, Vec<CellBounds>)>,
+    /// Levels along x: 1 + ⌈log₂ nx⌉.
+    x_levels: usize,
 }
 
+/// The bounds of both a and b.
+fn union(a: CellBounds, b: CellBounds) -> CellBounds {
+    CellBounds { lo: a.lo.min(b.lo), hi: a.hi.max(b.hi), k: a.k.max(b.k), m: a.m.max(b.m) }
+}
+
+/// Levels of blocks of 2^lx × 2^ly cells over an nx × ny grid of `bounds` (see
+/// [`CellGrid`]), and how many levels there are along x.
+fn levels(nx: usize, ny: usize, bounds: &[CellBounds]) -> (Vec<(usize, Vec<CellBounds>)>, usize) {
+    let count = |n: usize| (usize::BITS - (n - 1).leading_zeros()) as usize + 1;
+    let (x_levels, y_levels) = (count(nx), count(ny));
+    let mut levels: Vec<(usize, Vec<CellBounds>)> = Vec::with_capacity(x_levels * y_levels);
+    for ly in 0..y_levels {
+        for lx in 0..x_levels {
+            let (w, h) = (nx.div_ceil(1 << lx), ny.div_ceil(1 << ly));
+            let level = if (lx, ly) == (0, 0) {
+                Vec::new()
+            } else {
+                // From the level one step finer along one axis.
+                let (finer, along_x) =
+                    if lx > 0 { (ly * x_levels + lx - 1, true) } else { ((ly - 1) * x_levels, false) };
+                let (fw, fh) = (
+                    nx.div_ceil(1 << (lx - usize::from(along_x))),
+                    ny.div_ceil(1 << (ly - usize::from(!along_x))),
+                );
+                let below = if finer == 0 { bounds } else { &levels[finer].1[..] };
+                let at = |x: usize, y: usize| below[y.min(fh - 1) * fw + x.min(fw - 1)];
+                (0..h)
+                    .flat_map(|j| (0..w).map(move |i| (i, j)))
+                    .map(|(i, j)| {
+                        if along_x {
+                            union(at(2 * i, j), at(2 * i + 1, j))
+                        } else {
+                            union(at(i, 2 * j), at(i, 2 * j + 1))
+                        }
+                    })
+                    .collect()
+            };
+            levels.push((w, level));
+        }
+    }
+    (levels, x_levels)
+}
 /// Cells per axis are about the domain's extent over this many of the narrowest bump's
 /// widths (finer cells bound tighter but cost more cell steps)…
 const CELLS_PER_WIDTH: f64 = 0.5;
@@ -62,27 +110,31 @@ impl CellGrid {
                 bounds.push(bound(lo, lo + cell + 2.0 * pad, (i, j)));
             }
         }
-        CellGrid { nx, ny, cell, bounds }
+        let (levels, x_levels) = levels(nx, ny, &bounds);
+        CellGrid { nx, ny, cell, bounds, levels, x_levels }
     }
 
-    /// The bounds of the cells that the rectangle [lo, hi] overlaps (of the cell at the
-    /// domain's edge where it reaches beyond), or `None` where that is more than
-    /// `max_cells` cells. `min` is the domain's lower corner.
-    pub fn over(&self, min: DVec2, lo: DVec2, hi: DVec2, max_cells: usize) -> Option<CellBounds> {
+    /// Bounds over the rectangle [lo, hi] (the cells at the domain's edge hold for where it
+    /// reaches beyond): those of the ≤ 2 × 2 blocks of the finest level, along each axis,
+    /// whose blocks hold it. `min` is the domain's lower corner.
+    pub fn over(&self, min: DVec2, lo: DVec2, hi: DVec2) -> CellBounds {
         // Truncation is the floor here (negatives and NaN become 0).
         let index = |x: f64, cell: f64, n: usize| (((x / cell).max(0.0)) as usize).min(n - 1);
-        let (i0, i1) = (index(lo.x - min.x, self.cell.x, self.nx), index(hi.x - min.x, self.cell.x, self.nx));
-        let (j0, j1) = (index(lo.y - min.y, self.cell.y, self.ny), index(hi.y - min.y, self.cell.y, self.ny));
-        if (i1 + 1 - i0) * (j1 + 1 - j0) > max_cells {
-            return None;
+        let (mut i0, mut i1) =
+            (index(lo.x - min.x, self.cell.x, self.nx), index(hi.x - min.x, self.cell.x, self.nx));
+        let (mut j0, mut j1) =
+            (index(lo.y - min.y, self.cell.y, self.ny), index(hi.y - min.y, self.cell.y, self.ny));
+        let (mut lx, mut ly) = (0, 0);
+        while i1 - i0 > 1 {
+            (i0, i1, lx) = (i0 / 2, i1 / 2, lx + 1);
         }
-        let mut b = CellBounds { lo: f64::INFINITY, hi: f64::NEG_INFINITY, k: 0.0, m: 0.0 };
-        for row in self.bounds[j0 * self.nx..=j1 * self.nx + i1].chunks(self.nx) {
-            for c in &row[i0..=i1.min(row.len() - 1)] {
-                (b.lo, b.hi, b.k, b.m) = (b.lo.min(c.lo), b.hi.max(c.hi), b.k.max(c.k), b.m.max(c.m));
-            }
+        while j1 - j0 > 1 {
+            (j0, j1, ly) = (j0 / 2, j1 / 2, ly + 1);
         }
-        Some(b)
+        let (w, level) = &self.levels[ly * self.x_levels + lx];
+        let (bounds, w) = if (lx, ly) == (0, 0) { (&self.bounds[..], self.nx) } else { (&level[..], *w) };
+        let at = |i: usize, j: usize| bounds[j * w + i];
+        union(union(at(i0, j0), at(i1, j0)), union(at(i0, j1), at(i1, j1)))
     }
 
     /// The grid for any kind but the plane, or `None`.

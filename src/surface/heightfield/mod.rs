@@ -303,11 +303,11 @@ impl Heightfield {
         self.bicubic.as_ref().map(|b| Patches { cells: b.cells(), coefficients: b.coefficients() })
     }
 
-    /// Bounds of h over the rectangle [lo, hi] from the grid's cells that it overlaps, or
-    /// `None` for a plane or where it overlaps more than `max_cells` cells.
+    /// Bounds of h over the rectangle [lo, hi] from the grid's cells (or blocks of cells)
+    /// that hold it, or `None` for a plane.
     #[must_use]
-    pub fn bounds_over(&self, lo: DVec2, hi: DVec2, max_cells: usize) -> Option<RegionBounds> {
-        let b = self.grid.as_ref()?.over(self.min, lo, hi, max_cells)?;
+    pub fn bounds_over(&self, lo: DVec2, hi: DVec2) -> Option<RegionBounds> {
+        let b = self.grid.as_ref()?.over(self.min, lo, hi);
         Some(RegionBounds { lo: b.lo, hi: b.hi, k: b.k, m: b.m })
     }
 

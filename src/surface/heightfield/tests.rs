@@ -354,7 +354,7 @@ fn thin_heightmaps_are_hit_at_the_first_root() {
 
 /// Bounds over a rectangle hold for h, |∇h| and the Hessian's norm (by differences) at
 /// points inside it, lie within the domain's heights and are tighter somewhere; a
-/// rectangle over more cells than allowed gets none.
+/// rectangle round the whole domain gets the domain's heights.
 #[test]
 fn bounds_over_a_rectangle_hold_inside_it() {
     for hf in [bumps(), waves(), image()] {
@@ -363,8 +363,8 @@ fn bounds_over_a_rectangle_hold_inside_it() {
         for i in 0..200 {
             let k = f64::from(i);
             let c = DVec2::new((k * 0.37).sin() * 1.6, (k * 0.53).cos() * 1.2);
-            let half = DVec2::new(0.05 + 0.2 * (k * 0.7).sin().abs(), 0.02 + 0.3 * (k * 0.3).cos().abs());
-            let Some(b) = hf.bounds_over(c - half, c + half, 64) else { continue };
+            let half = DVec2::new(0.01 + 0.2 * (k * 0.7).sin().abs(), 0.01 + 0.3 * (k * 0.3).cos().abs());
+            let b = hf.bounds_over(c - half, c + half).unwrap();
             assert!(b.lo >= z_lo - 1e-12 && b.hi <= z_hi + 1e-12, "[{}, {}] in [{z_lo}, {z_hi}]", b.lo, b.hi);
             tighter |= b.hi - b.lo < 0.5 * (z_hi - z_lo);
             for j in 0..50 {
@@ -382,6 +382,51 @@ fn bounds_over_a_rectangle_hold_inside_it() {
             }
         }
         assert!(tighter, "some rectangle bounds h tighter than the domain");
-        assert!(hf.bounds_over(hf.min(), hf.max(), 3).is_none(), "more than 3 cells");
+        let whole = hf.bounds_over(hf.min() - 1.0, hf.max() + 1.0).unwrap();
+        assert_eq!((whole.lo, whole.hi), (z_lo, z_hi), "beyond the domain: all of it");
+    }
+}
+
+/// The levels of blocks give bounds that hold those of every cell the rectangle overlaps
+/// (folded one by one here), and are those exactly where it overlaps at most 2 × 2 cells.
+#[test]
+fn bounds_over_levels_hold_the_cells_they_cover() {
+    for hf in [bumps(), waves(), image()] {
+        let grid = hf.grid.as_ref().unwrap();
+        for i in 0..300 {
+            let k = f64::from(i);
+            let c = DVec2::new((k * 0.37).sin() * 2.2, (k * 0.53).cos() * 1.7);
+            let half = DVec2::new(0.3 * (k * 0.7).sin().abs(), 1.2 * (k * 0.3).cos().abs().powi(3));
+            let (lo, hi) = (c - half, c + half);
+            let got = grid.over(hf.min(), lo, hi);
+            let index = |x: f64, cell: f64, n: usize| (((x / cell).max(0.0)) as usize).min(n - 1);
+            let (i0, i1) = (
+                index(lo.x - hf.min().x, grid.cell.x, grid.nx),
+                index(hi.x - hf.min().x, grid.cell.x, grid.nx),
+            );
+            let (j0, j1) = (
+                index(lo.y - hf.min().y, grid.cell.y, grid.ny),
+                index(hi.y - hf.min().y, grid.cell.y, grid.ny),
+            );
+            let mut exact = bounds::CellBounds { lo: f64::INFINITY, hi: f64::NEG_INFINITY, k: 0.0, m: 0.0 };
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    let b = grid.bounds[j * grid.nx + i];
+                    exact = bounds::CellBounds {
+                        lo: exact.lo.min(b.lo),
+                        hi: exact.hi.max(b.hi),
+                        k: exact.k.max(b.k),
+                        m: exact.m.max(b.m),
+                    };
+                }
+            }
+            assert!(
+                got.lo <= exact.lo && got.hi >= exact.hi && got.k >= exact.k && got.m >= exact.m,
+                "{got:?} vs {exact:?}"
+            );
+            if i1 - i0 <= 1 && j1 - j0 <= 1 {
+                assert_eq!(got, exact);
+            }
+        }
     }
 }
