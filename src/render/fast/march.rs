@@ -87,25 +87,42 @@ enum Terms<'a> {
     Patches(PatchesF<'a>),
 }
 
+/// The patches a block's lanes were last evaluated on, gathered: a march's evaluations
+/// often stay on a lane's patch (Newton's steps always nearly do).
+struct Gathered {
+    index: [usize; 8],
+    c: [[f32; 8]; 16],
+}
+
+impl Default for Gathered {
+    fn default() -> Self {
+        Gathered { index: [usize::MAX; 8], c: [[0.0; 8]; 16] }
+    }
+}
+
 impl PatchesF<'_> {
-    /// h − base and ∇h at p: each lane's patch gathered, then Horner's rule in lanes
-    /// (as [`crate::surface::Heightfield`] evaluates its bicubic).
-    fn height(&self, p: &V3) -> Height {
+    /// h − base and ∇h at p: each lane's patch gathered (where it is not the one gathered
+    /// last), then Horner's rule in lanes (as [`crate::surface::Heightfield`] evaluates its
+    /// bicubic).
+    fn height(&self, p: &V3, gathered: &mut Gathered) -> Height {
         let gx = (p.x + f32x8::splat(self.half[0])) * f32x8::splat(self.sx);
         let gy = (f32x8::splat(self.half[1]) - p.y) * f32x8::splat(self.sy);
         let (gxa, gya) = (gx.to_array(), gy.to_array());
-        let mut c = [[0f32; 8]; 16];
         let (mut tx, mut ty) = ([0f32; 8], [0f32; 8]);
         for k in 0..8 {
             // Truncation is the floor here (negatives and NaN become 0).
             let col = (gxa[k].max(0.0) as usize).min(self.cols - 1);
             let row = (gya[k].max(0.0) as usize).min(self.rows - 1);
-            let patch = &self.coefficients[row * self.cols + col];
-            for (lanes, value) in c.iter_mut().zip(patch) {
-                lanes[k] = *value as f32;
+            let index = row * self.cols + col;
+            if gathered.index[k] != index {
+                gathered.index[k] = index;
+                for (lanes, value) in gathered.c.iter_mut().zip(&self.coefficients[index]) {
+                    lanes[k] = *value as f32;
+                }
             }
             (tx[k], ty[k]) = (gxa[k] - col as f32, gya[k] - row as f32);
         }
+        let c = &gathered.c;
         let (tx, ty) = (f32x8::new(tx), f32x8::new(ty));
         let c = c.map(f32x8::new);
         let (two, three) = (f32x8::splat(2.0), f32x8::splat(3.0));
@@ -277,7 +294,7 @@ impl<'a> MarchF<'a> {
     }
 
     /// h − base and ∇h at p (frame coordinates).
-    fn height(&self, p: &V3) -> Height {
+    fn height(&self, p: &V3, gathered: &mut Gathered) -> Height {
         let (mut h, mut gx, mut gy) = (f32x8::ZERO, f32x8::ZERO, f32x8::ZERO);
         match &self.terms {
             Terms::Bumps(bumps) => {
@@ -306,7 +323,7 @@ impl<'a> MarchF<'a> {
                     gy += c * f32x8::splat(w.ky);
                 }
             }
-            Terms::Patches(m) => return m.height(p),
+            Terms::Patches(m) => return m.height(p, gathered),
         }
         Height { h, gx, gy }
     }
@@ -482,10 +499,11 @@ impl<'a> MarchF<'a> {
         let mut sign = f32x8::ONE;
         let (mut s, mut a, mut b) = (zero, zero, zero);
         let mut evaluations = 0;
+        let mut gathered = Gathered::default();
         for evaluation in 0..MAX_EVALUATIONS {
             evaluations += 1;
             let p = o.add(&d.scale(s));
-            let height = self.height(&p);
+            let height = self.height(&p, &mut gathered);
             let f = p.z - f32x8::splat(self.base) - height.h;
             let df = d.z - (height.gx * d.x + height.gy * d.y);
             if evaluation == 0 {
