@@ -423,14 +423,15 @@ impl<'a> MarchF<'a> {
             return global;
         }
         let (p0, p1) = (o.add(&d.scale(t0)), o.add(&d.scale(t1)));
-        let live = live.to_bitmask();
+        // The rectangle of the live lanes' paths (the others at ±∞ drop out).
+        let (inf, ninf) = (f32x8::splat(f32::INFINITY), f32x8::splat(f32::NEG_INFINITY));
         let lowest = |a: f32x8, b: f32x8| {
-            let m = a.fast_min(b).to_array();
-            (0..8).filter(|k| live & (1 << k) != 0).map(|k| m[k]).fold(f32::INFINITY, f32::min)
+            let m = live.select(a.fast_min(b), inf).to_array();
+            m.into_iter().fold(f32::INFINITY, |low, x| if x < low { x } else { low })
         };
         let highest = |a: f32x8, b: f32x8| {
-            let m = a.fast_max(b).to_array();
-            (0..8).filter(|k| live & (1 << k) != 0).map(|k| m[k]).fold(f32::NEG_INFINITY, f32::max)
+            let m = live.select(a.fast_max(b), ninf).to_array();
+            m.into_iter().fold(f32::NEG_INFINITY, |high, x| if x > high { x } else { high })
         };
         let slack = f64::from(self.slack);
         let at = self.origin.truncate();
