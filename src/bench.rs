@@ -16,7 +16,9 @@
 //!
 //! # Speed
 //! Wall time of the whole image including encoding to 8 bits (not PNG compression), the
-//! median of several runs, as Mpix/s on this machine's cores.
+//! fastest of several runs, as Mpix/s on this machine's cores: on a shared machine other
+//! work only ever slows a run down, so the fastest run is the nearest to what the code
+//! does (medians moved by up to ±30 % between runs here).
 
 use crate::camera::Projection;
 use crate::color::{Encoding, encode_rgb};
@@ -45,7 +47,7 @@ pub struct BenchOptions {
     pub size: u32,
     /// Image side of the polygonal-sphere runs (slower: the f64 path).
     pub poly_size: u32,
-    /// Timed runs per variant (the median is reported).
+    /// Timed runs per variant (the fastest is reported).
     pub runs: usize,
     /// Samples per pixel side of the reference.
     pub reference_samples: u32,
@@ -111,17 +113,16 @@ pub fn sphere_scene(size: u32) -> Result<Scene> {
     Ok(s)
 }
 
-/// Median wall time in seconds of `runs` calls of `f`, and the last result.
+/// The shortest wall time in seconds of `runs` calls of `f`, and the last result.
 fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut times = Vec::with_capacity(runs);
+    let mut fastest = f64::INFINITY;
     let mut last = None;
     for _ in 0..runs.max(1) {
         let t = Instant::now();
         last = Some(f());
-        times.push(t.elapsed().as_secs_f64());
+        fastest = fastest.min(t.elapsed().as_secs_f64());
     }
-    times.sort_by(f64::total_cmp);
-    (times[times.len() / 2], last.expect("at least one run"))
+    (fastest, last.expect("at least one run"))
 }
 
 fn mpix(scene: &Scene, seconds: f64) -> f64 {

@@ -107,7 +107,7 @@ enum Command {
     Figures(FiguresArgs),
     /// Measure speed against error of every way of computing an image.
     ///
-    /// Times each variant (median of several runs, whole image including 8-bit encoding)
+    /// Times each variant (fastest of several runs, whole image including 8-bit encoding)
     /// and compares it with an f64 reference supersampled 16 × 16 with exact silhouette
     /// coverage: f32 vs f64, pow and sRGB methods, supersampling vs analytic coverage,
     /// Phong vs Blinn-Phong, flat / Gouraud / Phong polygonal spheres; then the wall time
