@@ -137,8 +137,8 @@ impl PatchesF<'_> {
     }
 }
 
-/// A bumps or waves heightfield ready to be marched in lanes, in a frame at the middle of
-/// its box with the world's axes, with the lights moved into it.
+/// A bumps, waves or heightmap heightfield ready to be marched in lanes, in a frame at the
+/// middle of its box with the world's axes, with the lights moved into it.
 pub(super) struct MarchF<'a> {
     pub shader: Shader,
     /// The surface, for lanes left to f64.
@@ -178,7 +178,8 @@ struct Height {
 impl<'a> MarchF<'a> {
     /// The heightfield `hf` of `object` in `scene`, whose image plane is `plane_size`
     /// across (world units, or tan units in perspective) at most, if it is marched in
-    /// lanes: bumps or waves with analytic normals, the eye near enough ([`near_enough`]).
+    /// lanes: bumps, waves or a heightmap kept as patches, with analytic normals, the eye
+    /// near enough ([`near_enough`]).
     #[must_use]
     pub fn new(
         scene: &Scene,
@@ -257,9 +258,8 @@ impl<'a> MarchF<'a> {
         let M = hf.curvature()?;
         let R = half_diagonal(hf);
         let base = hf.base() - origin.z;
-        let e_f = f64::from(MARGIN * EPS) * (R * (1.0 + 2.0 * K) + base.abs() + 2.0 * size);
+        let mut e_f = f64::from(MARGIN * EPS) * (R * (1.0 + 2.0 * K) + base.abs() + 2.0 * size);
         let mut e_df = f64::from(MARGIN * EPS) * (1.0 + 2.0 * K + 2.0 * M * R);
-        let mut e_f = e_f;
         if let (Terms::Bumps(f), HeightKind::Bumps(bumps)) = (&mut terms, hf.kind()) {
             // Bumps whose value and slope are below a quarter of the margins over all of it
             // (shared by all of them) are left out where a block is: the margins grow by that.
@@ -619,9 +619,9 @@ fn half_diagonal(hf: &Heightfield) -> f64 {
 mod tests {
     use super::*;
     use crate::camera::Projection;
-    use crate::lighting::Material;
-    use crate::scene::{ImageSettings, Shading};
+    use crate::scene::ImageSettings;
     use crate::surface::{Bump, Surface, Wave};
+    use crate::testutil::{bare_scene, object};
     use glam::DVec2;
     use std::cell::Cell;
 
@@ -668,20 +668,7 @@ mod tests {
     /// `hf` alone, seen from `eye` towards `target`.
     fn scene(hf: Heightfield, eye: DVec3, target: DVec3, projection: Projection) -> Scene {
         let camera = Camera::look_at(eye, target, DVec3::Z, projection).unwrap();
-        let object = Object {
-            surface: Surface::Heightfield(hf),
-            material: Material::default(),
-            shading: Shading::Phong,
-        };
-        Scene {
-            model: crate::lighting::SpecularModel::BlinnPhong,
-            ambient: DVec3::ZERO,
-            background: DVec3::ZERO,
-            image: ImageSettings::default(),
-            camera,
-            objects: vec![object],
-            lights: Vec::new(),
-        }
+        bare_scene(camera, ImageSettings::default(), vec![object(Surface::Heightfield(hf))])
     }
 
     /// Over n × n rays of the view, 8 to a block, every lane hits or misses as the f64
@@ -724,6 +711,15 @@ mod tests {
         (dt, dn, hits, in_f64.get())
     }
 
+    /// At 256², t within 10⁻⁵ and N within 10⁻⁴ of the f64 march's, over `hits` hits at
+    /// least, of which at most 1 in `share` left to f64.
+    fn agrees(scene: &Scene, hits: usize, share: usize) {
+        let (dt, dn, got, in_f64) = compare(scene, 256);
+        eprintln!("{got} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
+        assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
+        assert!(got > hits && in_f64 < got / share, "{in_f64} of {got} in f64");
+    }
+
     /// Grazing waves in perspective and orthographically: the same hits as the f64 march
     /// (t to f32 rounding of the eye's distance, N within 10⁻⁴), few lanes left to f64.
     #[test]
@@ -733,10 +729,7 @@ mod tests {
             [Projection::Perspective { fov_y: 0.87 }, Projection::Orthographic { view_height: 3.0 }]
         {
             let scene = scene(waves(), DVec3::new(0.0, -4.5, 0.35), target, projection);
-            let (dt, dn, hits, in_f64) = compare(&scene, 256);
-            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
-            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
-            assert!(hits > 10000 && in_f64 < hits / 50, "{in_f64} of {hits} in f64");
+            agrees(&scene, 10_000, 50);
         }
     }
 
@@ -746,10 +739,7 @@ mod tests {
         let target = DVec3::new(0.0, 0.0, 0.2);
         for eye in [DVec3::new(0.0, -6.5, 4.0), DVec3::new(0.0, -6.0, 0.6)] {
             let scene = scene(bumps(), eye, target, Projection::Perspective { fov_y: 0.8 });
-            let (dt, dn, hits, in_f64) = compare(&scene, 256);
-            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
-            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
-            assert!(hits > 10000 && in_f64 < hits / 50, "{in_f64} of {hits} in f64");
+            agrees(&scene, 10_000, 50);
         }
     }
 
@@ -763,12 +753,9 @@ mod tests {
             (DVec3::new(-3.0, -4.0, 2.0), Projection::Orthographic { view_height: 5.0 }),
         ] {
             let scene = scene(heightmap(), eye, target, projection);
-            let (dt, dn, hits, in_f64) = compare(&scene, 256);
-            eprintln!("{hits} hits, {in_f64} left to f64, t within {dt:e}, N within {dn:e}");
-            assert!(dt < 1e-5 && dn < 1e-4, "t within {dt:e}, N within {dn:e}");
-            // Passes close over a crest where M (the largest over the map) allows only steps
-            // below the floor go to f64: a few in a hundred.
-            assert!(hits > 5000 && in_f64 < hits / 20, "{in_f64} of {hits} in f64");
+            // Passes close over a crest where M allows only steps below the floor go to
+            // f64: a few in a hundred.
+            agrees(&scene, 5000, 20);
         }
     }
 

@@ -545,7 +545,7 @@ fn plane_in_lanes<'o>(
     }
 }
 
-/// A bumps or waves heightfield marched in f32 lanes ([`MarchF::new`] says which).
+/// A bumps, waves or heightmap heightfield marched in f32 lanes ([`MarchF::new`] says which).
 fn march_in_lanes<'a>(
     scene: &'a Scene,
     o: &'a crate::scene::Object,
@@ -603,10 +603,10 @@ mod tests {
     use super::*;
     use crate::camera::sample_uv;
     use crate::scene::ImageSettings;
+    use crate::testutil::{bare_scene, object};
 
     #[test]
     fn one_rule_per_kind_sends_huge_heightfields_to_the_f64_path() {
-        use crate::scene::Object;
         use crate::surface::{HeightKind, Heightfield};
         let camera = Camera::look_at(
             DVec3::new(0.0, -5.0, 3.0),
@@ -615,25 +615,11 @@ mod tests {
             Projection::Perspective { fov_y: 0.8 },
         )
         .unwrap();
-        let field = |half: f64| Object {
-            surface: Surface::Heightfield(Heightfield::new(
-                HeightKind::Plane,
-                0.0,
-                glam::DVec2::splat(-half),
-                glam::DVec2::splat(half),
-            )),
-            material: Material::default(),
-            shading: crate::scene::Shading::Phong,
+        let field = |half: f64| {
+            let (lo, hi) = (glam::DVec2::splat(-half), glam::DVec2::splat(half));
+            object(Surface::Heightfield(Heightfield::new(HeightKind::Plane, 0.0, lo, hi)))
         };
-        let scene = |half| Scene {
-            model: crate::lighting::SpecularModel::BlinnPhong,
-            ambient: DVec3::ZERO,
-            background: DVec3::ZERO,
-            image: crate::scene::ImageSettings::default(),
-            camera,
-            objects: vec![field(half)],
-            lights: Vec::new(),
-        };
+        let scene = |half| bare_scene(camera, ImageSettings::default(), vec![field(half)]);
         assert!(supports(&scene(200.0)));
         assert!(!supports(&scene(1e5)));
     }
@@ -646,15 +632,7 @@ mod tests {
             let camera =
                 Camera::look_at(DVec3::new(0.3, -4.0, 2.5), DVec3::ZERO, DVec3::Z, projection).unwrap();
             let image = ImageSettings { width: 37, height: 23, samples: 3, ..ImageSettings::default() };
-            let scene = Scene {
-                model: crate::lighting::SpecularModel::BlinnPhong,
-                ambient: DVec3::ZERO,
-                background: DVec3::ZERO,
-                image,
-                camera,
-                objects: Vec::new(),
-                lights: Vec::new(),
-            };
+            let scene = bare_scene(camera, image, Vec::new());
             let plan = Plan::new(&scene, FastOptions::default());
             for (i, j, k, l) in [(0, 0, 0, 0), (36, 22, 2, 2), (17, 5, 1, 0), (3, 19, 0, 2)] {
                 let n = f64::from(image.samples);
@@ -672,31 +650,15 @@ mod tests {
     /// under both projections, and drops most blocks that miss.
     #[test]
     fn blocks_that_skip_traced_objects_miss_them() {
-        use crate::scene::{Object, Shading};
-        use crate::surface::{HeightKind, Heightfield, PolySphere, Sphere};
-        let poly = |x: f64, y: f64, z: f64, r: f64| Object {
-            surface: Surface::Polygonal(PolySphere::new(
-                Sphere { center: DVec3::new(x, y, z), radius: r },
-                12,
-                6,
-            )),
-            material: Material::default(),
-            shading: Shading::Phong,
+        use crate::surface::{Bump, HeightKind, Heightfield, PolySphere, Sphere};
+        let poly = |x: f64, y: f64, z: f64, r: f64| {
+            let sphere = Sphere { center: DVec3::new(x, y, z), radius: r };
+            object(Surface::Polygonal(PolySphere::new(sphere, 12, 6)))
         };
-        let far_field = Object {
-            surface: Surface::Heightfield(Heightfield::new(
-                HeightKind::Bumps(vec![crate::surface::Bump {
-                    center: glam::DVec2::ZERO,
-                    height: 0.3,
-                    width: 0.5,
-                }]),
-                0.0,
-                glam::DVec2::new(-40.0, 590.0),
-                glam::DVec2::new(-39.0, 591.0),
-            )),
-            material: Material::default(),
-            shading: Shading::Phong,
-        };
+        let bump = Bump { center: glam::DVec2::ZERO, height: 0.3, width: 0.5 };
+        let (lo, hi) = (glam::DVec2::new(-40.0, 590.0), glam::DVec2::new(-39.0, 591.0));
+        let far_field =
+            object(Surface::Heightfield(Heightfield::new(HeightKind::Bumps(vec![bump]), 0.0, lo, hi)));
         let (mut skipped, mut blocks) = (0, 0);
         for projection in
             [Projection::Perspective { fov_y: 0.9 }, Projection::Orthographic { view_height: 4.0 }]
@@ -704,20 +666,13 @@ mod tests {
             let camera =
                 Camera::look_at(DVec3::new(0.0, -6.0, 1.0), DVec3::ZERO, DVec3::Z, projection).unwrap();
             let image = ImageSettings { width: 200, height: 120, samples: 1, ..ImageSettings::default() };
-            let scene = Scene {
-                model: crate::lighting::SpecularModel::BlinnPhong,
-                ambient: DVec3::ZERO,
-                background: DVec3::ZERO,
-                image,
-                camera,
-                objects: vec![
-                    poly(0.0, 0.0, 0.0, 0.7),
-                    poly(2.4, 1.0, 1.2, 0.5),
-                    poly(-0.3, 40.0, 3.0, 2.0),
-                    far_field.clone(),
-                ],
-                lights: Vec::new(),
-            };
+            let objects = vec![
+                poly(0.0, 0.0, 0.0, 0.7),
+                poly(2.4, 1.0, 1.2, 0.5),
+                poly(-0.3, 40.0, 3.0, 2.0),
+                far_field.clone(),
+            ];
+            let scene = bare_scene(camera, image, objects);
             let plan = Plan::new(&scene, FastOptions::default());
             assert_eq!(plan.traced.len(), 4, "all four are traced");
             for j in 0..image.height {

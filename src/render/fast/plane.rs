@@ -180,9 +180,9 @@ pub(super) fn lanes_of(v: &V3) -> [[f32; 8]; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lighting::Material;
-    use crate::scene::{ImageSettings, Shading};
+    use crate::scene::ImageSettings;
     use crate::surface::{HeightKind, Surface};
+    use crate::testutil::{bare_scene, object};
     use glam::DVec2;
     use std::cell::Cell;
 
@@ -193,20 +193,7 @@ mod tests {
         let eye = DVec3::new(0.7, -6.0 * e.cos(), 0.25 + 6.0 * e.sin());
         let camera = Camera::look_at(eye, DVec3::new(0.3, 0.0, 0.25), DVec3::Z, projection).unwrap();
         let hf = Heightfield::new(HeightKind::Plane, 0.25, DVec2::new(-2.0, -1.5), DVec2::new(1.5, 2.0));
-        let object = Object {
-            surface: Surface::Heightfield(hf),
-            material: Material::default(),
-            shading: Shading::Phong,
-        };
-        Scene {
-            model: crate::lighting::SpecularModel::BlinnPhong,
-            ambient: DVec3::ZERO,
-            background: DVec3::ZERO,
-            image: ImageSettings::default(),
-            camera,
-            objects: vec![object],
-            lights: Vec::new(),
-        }
+        bare_scene(camera, ImageSettings::default(), vec![object(Surface::Heightfield(hf))])
     }
 
     /// Checks one block of 8 rays at image-plane x_first + k·step, y: every lane hits or
