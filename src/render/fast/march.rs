@@ -38,7 +38,7 @@ const EPS: f32 = f32::EPSILON * 0.5;
 /// generous bound of the rounding of p = o + s·d, of the terms of h and of their sums.
 const MARGIN: f32 = 64.0;
 /// Evaluations a block may take before its undecided lanes go to f64.
-pub(super) const MAX_EVALUATIONS: usize = 48;
+const MAX_EVALUATIONS: usize = 48;
 /// A hit is taken in f32 where |f′| is at least this share of its bound |d_z| + K·|d_xy|
 /// (the ray not nearly tangent to the surface, so rounding cannot move the hit far).
 const MIN_CROSSING_SLOPE: f32 = 0.02;
@@ -362,7 +362,8 @@ impl<'a> MarchF<'a> {
         ray: &impl Fn(usize) -> Ray,
     ) -> Option<Hit8> {
         let used = (1u32 << lanes) - 1;
-        let (t0, t1) = self.clip(o, d);
+        let inv = V3 { x: reciprocal(d.x), y: reciprocal(d.y), z: reciprocal(d.z) };
+        let (t0, t1) = self.clip(o, &inv);
         // The interval widened by the slack, so that it holds the f64 path's.
         let slack = f32x8::splat(self.slack);
         let t0 = (t0 - slack).max(f32x8::ZERO);
@@ -373,7 +374,7 @@ impl<'a> MarchF<'a> {
         }
         // The f64 march's floor on a step, from its path through the whole box.
         let floor = (t1 - t0).max(f32x8::ZERO) * f32x8::splat((1.0 / FLOOR_STEPS) as f32);
-        let (t0, t1, bounds) = self.narrow(o, d, t0, t1, live);
+        let (t0, t1, bounds) = self.narrow(o, d, &inv, t0, t1, live);
         let entry = o.add(&d.scale(t0));
         let out = self.march(&entry, d, (t1 - t0).max(f32x8::ZERO), live, floor, bounds);
         let t = t0 + out.s;
@@ -416,7 +417,15 @@ impl<'a> MarchF<'a> {
     /// surface, and the bounds [K, M] to march them with: from the grid's cells (or blocks
     /// of cells) under the rectangle that holds every live lane's path (for waves, the
     /// paths and the domain's bounds as they are).
-    fn narrow(&self, o: &V3, d: &V3, t0: f32x8, t1: f32x8, live: f32x8) -> (f32x8, f32x8, [f32; 2]) {
+    fn narrow(
+        &self,
+        o: &V3,
+        d: &V3,
+        inv: &V3,
+        t0: f32x8,
+        t1: f32x8,
+        live: f32x8,
+    ) -> (f32x8, f32x8, [f32; 2]) {
         let global = (t0, t1, [self.K, self.M]);
         // A wave's cells bound it about as the whole domain does: nothing to gain there.
         if matches!(self.terms, Terms::Waves(_)) {
@@ -442,29 +451,22 @@ impl<'a> MarchF<'a> {
         // entering through its top is surely above the surface) and by the slack as the box is.
         let widen = 2.0 * f64::from(self.e_f);
         let (z_lo, z_hi) = ((b.lo - widen - self.origin.z) as f32, (b.hi + widen - self.origin.z) as f32);
-        let tiny = f32x8::splat(1e-30);
-        let dz = (d.z.abs().simd_lt(tiny)).select(d.z.simd_lt(f32x8::ZERO).select(-tiny, tiny), d.z);
-        let inv = f32x8::ONE / dz;
-        let (a, c) = ((f32x8::splat(z_lo) - o.z) * inv, (f32x8::splat(z_hi) - o.z) * inv);
+        let (enter, leave) = slab(o.z, inv.z, z_lo, z_hi);
         let slack = f32x8::splat(self.slack);
-        let t0 = t0.fast_max(a.fast_min(c) - slack);
-        let t1 = t1.fast_min(a.fast_max(c) + slack);
+        let t0 = t0.fast_max(enter - slack);
+        let t1 = t1.fast_min(leave + slack);
         (t0, t1, [(b.k * (1.0 + 1e-6)) as f32, (b.m * (1.0 + 1e-6)) as f32])
     }
 
-    /// Where the rays o + t·d enter and leave the bounding box (t0 > t1 where they miss
-    /// it), t ≥ 0.
-    fn clip(&self, o: &V3, d: &V3) -> (f32x8, f32x8) {
+    /// Where the rays o + t·d (1/d = `inv`) enter and leave the bounding box (t0 > t1
+    /// where they miss it), t ≥ 0.
+    fn clip(&self, o: &V3, inv: &V3) -> (f32x8, f32x8) {
         let (mut t0, mut t1) = (f32x8::ZERO, f32x8::splat(f32::INFINITY));
         let bounds = [(-self.top[0], self.top[0]), (-self.top[1], self.top[1]), (self.bottom, self.top[2])];
-        for ((lo, hi), (o, d)) in bounds.into_iter().zip([(o.x, d.x), (o.y, d.y), (o.z, d.z)]) {
-            // A direction along the slab gives ±∞ or (on its face) ±∞ too: never NaN.
-            let tiny = f32x8::splat(1e-30);
-            let d = (d.abs().simd_lt(tiny)).select(d.simd_lt(f32x8::ZERO).select(-tiny, tiny), d);
-            let inv = f32x8::ONE / d;
-            let (a, b) = ((f32x8::splat(lo) - o) * inv, (f32x8::splat(hi) - o) * inv);
-            t0 = t0.fast_max(a.fast_min(b));
-            t1 = t1.fast_min(a.fast_max(b));
+        for ((lo, hi), (o, inv)) in bounds.into_iter().zip([(o.x, inv.x), (o.y, inv.y), (o.z, inv.z)]) {
+            let (enter, leave) = slab(o, inv, lo, hi);
+            t0 = t0.fast_max(enter);
+            t1 = t1.fast_min(leave);
         }
         (t0, t1)
     }
@@ -606,6 +608,19 @@ fn negligible_exponent(b: &crate::surface::Bump, value: f64, slope: f64) -> f64 
     }
     // f32 rounding of y itself: a step further out.
     y - 1.0
+}
+
+/// 1/d, with |d| kept at 10⁻³⁰ or more (its sign kept): a direction along a slab then
+/// gives ±∞ for both of its planes (also on a face), never NaN.
+fn reciprocal(d: f32x8) -> f32x8 {
+    let tiny = f32x8::splat(1e-30);
+    f32x8::ONE / d.abs().simd_lt(tiny).select(d.simd_lt(f32x8::ZERO).select(-tiny, tiny), d)
+}
+
+/// Where the rays x = o + t·d (1/d = `inv`) enter and leave the slab lo ≤ x ≤ hi.
+fn slab(o: f32x8, inv: f32x8, lo: f32, hi: f32) -> (f32x8, f32x8) {
+    let (a, b) = ((f32x8::splat(lo) - o) * inv, (f32x8::splat(hi) - o) * inv);
+    (a.fast_min(b), a.fast_max(b))
 }
 
 /// Half the diagonal of the heightfield's bounding box: points of it are at most this far

@@ -158,23 +158,6 @@ struct BlockColour {
 
 impl<'a> Plan<'a> {
     fn new(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
-        let mut plan = Self::objects(scene, options);
-        plan.traced_spheres = plan
-            .traced
-            .iter()
-            .map(|t| {
-                let (centre, radius) = t.bounding_sphere();
-                let eye = plan.camera.eye - centre;
-                // f32 rays are off the f64 path's by about 10⁻⁷ of the distance travelled.
-                let margin = 1e-4 * (eye.length() + radius) + 1e-3 * radius;
-                (f3(eye), (radius + margin) as f32)
-            })
-            .collect();
-        plan
-    }
-
-    /// The plan's frame and objects.
-    fn objects(scene: &'a Scene, options: FastOptions) -> Plan<'a> {
         let camera = scene.camera;
         let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
         let plane_height = camera.projection.plane_height();
@@ -182,34 +165,37 @@ impl<'a> Plan<'a> {
         let bg = scene.background;
         let background_bytes =
             std::array::from_fn(|c| if c < 3 { encode_channel(bg[c], scene.image.encoding) } else { 255 });
+        let plane_size = plane_height * w / h;
+        // Each object other than an analytic sphere goes to lanes as a plane or a march
+        // where those take it, else it is traced.
+        let (mut planes, mut marched, mut traced) = (Vec::new(), Vec::new(), Vec::new());
+        for o in scene.objects.iter().filter(|o| !is_sphere(o)) {
+            if let Some(hf) = plane_in_lanes(&camera, o) {
+                planes.push(PlaneF::new(scene, o, hf, options.pow, plane_size));
+            } else if let Some(m) = march_in_lanes(scene, o, options.pow, plane_size) {
+                marched.push(m);
+            } else {
+                traced.push(TracedF::new(scene, o, options.pow));
+            }
+        }
+        let traced_spheres = traced
+            .iter()
+            .map(|t| {
+                let (centre, radius) = t.bounding_sphere();
+                let eye = camera.eye - centre;
+                // f32 rays are off the f64 path's by about 10⁻⁷ of the distance travelled.
+                let margin = 1e-4 * (eye.length() + radius) + 1e-3 * radius;
+                (f3(eye), (radius + margin) as f32)
+            })
+            .collect();
         Plan {
             scene,
             camera,
             spheres: sphere_frames(scene, 0.5 * step[0].hypot(step[1]) * 1.0001, options),
-            planes: scene
-                .objects
-                .iter()
-                .filter_map(|o| {
-                    plane_in_lanes(&camera, o)
-                        .map(|hf| PlaneF::new(scene, o, hf, options.pow, plane_height * w / h))
-                })
-                .collect(),
-            marched: scene
-                .objects
-                .iter()
-                .filter_map(|o| march_in_lanes(scene, o, options.pow, plane_height * w / h))
-                .collect(),
-            traced: scene
-                .objects
-                .iter()
-                .filter(|o| {
-                    !is_sphere(o)
-                        && plane_in_lanes(&camera, o).is_none()
-                        && march_in_lanes(scene, o, options.pow, plane_height * w / h).is_none()
-                })
-                .map(|o| TracedF::new(scene, o, options.pow))
-                .collect(),
-            traced_spheres: Vec::new(),
+            planes,
+            marched,
+            traced,
+            traced_spheres,
             axes: Axes::of(&camera),
             options,
             background: f3(bg),

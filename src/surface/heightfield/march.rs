@@ -13,7 +13,7 @@ impl Heightfield {
     /// The ray's parameter interval inside the bounding box (the domain × the bounds of h),
     /// clipped to t ≥ 0: where the march looks for the first root.
     #[must_use]
-    pub fn clip(&self, ray: &Ray) -> Option<(f64, f64)> {
+    pub(super) fn clip(&self, ray: &Ray) -> Option<(f64, f64)> {
         let lo = DVec3::new(self.min.x, self.min.y, self.z_range.0);
         let hi = DVec3::new(self.max.x, self.max.y, self.z_range.1);
         let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
